@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.22)
+project(strux VERSION 0.1.0 LANGUAGES CXX)
+
+# Default to Release only when the user gave no build type; never override a given one.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(STRUX_BUILD_APPS "Build the strux command-line tool" ON)
+option(STRUX_WITH_ONNX "Build the ONNX segmentation backend (OpenCV dnn)" ON)
+option(STRUX_BUILD_BENCH "Build strux-bench with the Open3D / PCL / OpenCV peers" OFF)
+option(BUILD_TESTING "Build the tests" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+set(STRUX_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Real RGB-D samples used by tests and benchmarks when present")
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(StruxWarnings)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+# The core library, in dependency order (each layer only uses the ones above it).
+add_subdirectory(strux)
+
+# Edges: I/O, backends, simulator, apps.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+add_subdirectory(io)
+if(STRUX_WITH_ONNX)
+  find_package(OpenCV 4 REQUIRED COMPONENTS dnn)
+  add_subdirectory(backends/onnx)
+endif()
+add_subdirectory(synth)
+if(STRUX_BUILD_APPS)
+  find_package(CLI11 REQUIRED)
+  find_package(fmt REQUIRED)
+  add_subdirectory(apps)
+endif()
+if(STRUX_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+if(BUILD_TESTING)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,18 @@
+# The strux command-line tool: the only place with argv, files and printing.
+# Subcommands live in cmd_<name>.cpp; each registers itself through apps/commands.hpp.
+add_executable(strux strux.cpp)
+foreach(cmd detect synth demo eval)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd}.cpp)
+    target_sources(strux PRIVATE cmd_${cmd}.cpp)
+    string(TOUPPER ${cmd} CMD)
+    target_compile_definitions(strux PRIVATE STRUX_HAS_CMD_${CMD})
+  endif()
+endforeach()
+# Libraries the subcommands use; each is linked only if its target exists.
+foreach(lib strux::io strux::pipeline strux::synth strux::onnx strux::eval)
+  if(TARGET ${lib})
+    target_link_libraries(strux PRIVATE ${lib})
+  endif()
+endforeach()
+target_link_libraries(strux PRIVATE CLI11::CLI11 fmt::fmt Threads::Threads)
+strux_target_warnings(strux)

@@ -1,0 +1,46 @@
+#pragma once
+/// \file dataset.hpp
+/// Lazy RGB-D dataset readers. A dataset is opened from a spec "KIND:DIR" with KIND one of
+/// tum, icl, scannet, 7scenes. Frames are decoded on demand by Read(i); nothing is preloaded.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "io/errors.hpp"
+#include "strux/geometry/frame.hpp"
+
+namespace strux::io {
+
+/// Overrides and options for opening a dataset.
+struct DatasetOptions {
+  std::optional<Eigen::Vector4d> intrinsics;  ///< fx, fy, cx, cy override, pixels.
+  std::optional<double> depth_scale;          ///< Raw depth units per metre override.
+  double max_time_diff_s = 0.02;              ///< TUM colour/depth association tolerance, s.
+  bool load_color = true;                     ///< Decode colour images (false: depth only).
+};
+
+/// A sequence of RGB-D frames, read lazily.
+class Dataset {
+ public:
+  virtual ~Dataset() = default;
+  /// Number of frames in the sequence.
+  virtual size_t size() const = 0;
+  /// Decodes frame `index` (0-based, < size()). Throws BadFrameError naming the file and problem
+  /// for a missing, corrupt or mis-sized image or a non-finite pose.
+  virtual RgbdFrame Read(size_t index) const = 0;
+  /// Nominal intrinsics of the depth images.
+  virtual PinholeCamera Camera() const = 0;
+  /// Unit gravity direction in the world frame of the poses, when the dataset defines one.
+  virtual std::optional<Eigen::Vector3d> GravityWorld() const { return std::nullopt; }
+  /// Human-readable description, e.g. "tum:/data/fr1_desk (573 frames)".
+  virtual std::string Describe() const = 0;
+};
+
+/// Opens "tum:DIR", "icl:DIR", "scannet:DIR" or "7scenes:DIR". Throws BadDatasetError when the
+/// spec or folder is unusable (unknown kind, missing folder, no frames, unreadable index files).
+std::unique_ptr<Dataset> OpenDataset(const std::string& spec, const DatasetOptions& options = {});
+
+}  // namespace strux::io

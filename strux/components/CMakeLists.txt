@@ -1,0 +1,1 @@
+# strux::components — see docs/architecture.md

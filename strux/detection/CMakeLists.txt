@@ -1,0 +1,1 @@
+# strux::detection — see docs/architecture.md

@@ -1,0 +1,1 @@
+# strux::pipeline — see docs/architecture.md

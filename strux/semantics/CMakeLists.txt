@@ -1,0 +1,1 @@
+# strux::semantics — see docs/architecture.md
