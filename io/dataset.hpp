@@ -20,6 +20,7 @@ struct DatasetOptions {
   std::optional<double> depth_scale;          ///< Raw depth units per metre override.
   double max_time_diff_s = 0.02;              ///< TUM colour/depth association tolerance, s.
   bool load_color = true;                     ///< Decode colour images (false: depth only).
+  bool check_depth = true;  ///< Reject frames without valid depth or with an implausible scale.
 };
 
 /// A sequence of RGB-D frames, read lazily.

@@ -1,1 +1,3 @@
-# strux::components — see docs/architecture.md
+# strux::components: geometric-semantic fusion, dangling removal, structural validation.
+strux_add_library(NAME components SOURCES fusion.cpp structural_validation.cpp
+                  PUBLIC_DEPS strux::semantics)

@@ -5,6 +5,8 @@
 /// multi-plane RANSAC over the down-sampled, range-filtered point cloud.
 
 #include <array>
+#include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -26,6 +28,183 @@ struct PlaneDetectionResult {
   std::vector<DetectedPlane> planes;  ///< Canonical camera-frame planes, largest first.
   int width = 0;                      ///< Depth image width (inlier indices refer to it).
   int height = 0;                     ///< Depth image height.
+};
+
+/// Paper's two-stage preprocessing: down-sampling, then distance filtration
+/// (theta_min <= range <= theta_max). Shared by both methods.
+struct PreprocessConfig {
+  /// Down-sampling: keep every stride_px-th pixel in u and v (1 = every pixel).
+  int stride_px = 2;
+  /// RANSAC only: voxel-grid down-sampling after the stride, voxel edge in metres (0 = off).
+  double voxel_size_m = 0.0;
+  /// Distance filtration: points closer than this are dropped, metres.
+  double min_depth_m = 0.3;
+  /// Distance filtration: points farther than this are dropped, metres.
+  double max_depth_m = 6.0;
+  /// Filter on the Euclidean range |p| (the paper's wording) instead of the depth z.
+  bool euclidean_range = false;
+
+  /// Throws std::invalid_argument for a non-positive stride, negative voxel or a bad range.
+  void Validate() const;
+  template <class Self, class V>
+  static void VisitFields(Self& self, V& v) {
+    v("stride_px", self.stride_px);
+    v("voxel_size_m", self.voxel_size_m);
+    v("min_depth_m", self.min_depth_m);
+    v("max_depth_m", self.max_depth_m);
+    v("euclidean_range", self.euclidean_range);
+  }
+};
+
+/// Organized (cell-grid) method. Depth noise model sigma(z) = noise_a_m + noise_b_per_m *
+/// (z - noise_z0_m)^2 (Kinect axial noise), used by every depth-dependent tolerance below.
+struct OrganizedConfig {
+  /// Cell edge on the full-resolution depth grid, pixels.
+  int cell_size_px = 10;
+  /// A cell is a planarity candidate only when this fraction of its sampled pixels is valid.
+  double min_valid_fraction = 0.5;
+  /// Planarity test: the cell's RMS residual to its own fit must be below factor * sigma(z).
+  double planarity_sigma_factor = 2.0;
+  /// Constant term of sigma(z), metres.
+  double noise_a_m = 0.0012;
+  /// Quadratic term of sigma(z), 1/metres.
+  double noise_b_per_m = 0.0019;
+  /// Depth where sigma(z) is minimal, metres.
+  double noise_z0_m = 0.4;
+  /// Region growing: maximum angle between a cell's normal and the region's normal, degrees.
+  double merge_angle_deg = 20.0;
+  /// Region growing: a cell's RMS distance to the region plane must be below
+  /// merge_offset_m + merge_sigma_factor * sigma(z).
+  double merge_offset_m = 0.005;
+  /// Region growing: noise multiple in the cell-to-region distance tolerance.
+  double merge_sigma_factor = 2.5;
+  /// Region merging: maximum angle between two adjacent regions on the same plane, degrees.
+  double region_merge_angle_deg = 4.0;
+  /// Region merging: maximum centroid-to-other-plane distance of two adjacent regions, metres.
+  double region_merge_offset_m = 0.03;
+  /// Region merging: also merge same-plane regions separated only by occluders in front of the
+  /// plane (e.g. the floor seen on both sides of a chair).
+  bool region_merge_occluded = true;
+  /// Pixel-level refinement of non-planar cells next to a plane (recovers thin planes).
+  bool refine_boundaries = true;
+  /// Refinement: a pixel joins an adjacent plane when within refine_sigma_factor * sigma(z).
+  double refine_sigma_factor = 3.0;
+  /// Regions with fewer planar cells than this are dropped before refinement.
+  int min_region_cells = 3;
+  /// A reported plane has at least this many inlier points (sampled pixels, so it scales with
+  /// 1 / stride_px^2).
+  int min_inliers = 400;
+
+  /// Throws std::invalid_argument for a value outside its meaningful range.
+  void Validate() const;
+  template <class Self, class V>
+  static void VisitFields(Self& self, V& v) {
+    v("cell_size_px", self.cell_size_px);
+    v("min_valid_fraction", self.min_valid_fraction);
+    v("planarity_sigma_factor", self.planarity_sigma_factor);
+    v("noise_a_m", self.noise_a_m);
+    v("noise_b_per_m", self.noise_b_per_m);
+    v("noise_z0_m", self.noise_z0_m);
+    v("merge_angle_deg", self.merge_angle_deg);
+    v("merge_offset_m", self.merge_offset_m);
+    v("merge_sigma_factor", self.merge_sigma_factor);
+    v("region_merge_angle_deg", self.region_merge_angle_deg);
+    v("region_merge_offset_m", self.region_merge_offset_m);
+    v("region_merge_occluded", self.region_merge_occluded);
+    v("refine_boundaries", self.refine_boundaries);
+    v("refine_sigma_factor", self.refine_sigma_factor);
+    v("min_region_cells", self.min_region_cells);
+    v("min_inliers", self.min_inliers);
+  }
+};
+
+/// The paper's iterated multi-plane RANSAC.
+struct RansacConfig {
+  /// Inlier threshold epsilon: point-to-plane distance, metres.
+  double distance_threshold_m = 0.02;
+  /// Upper bound on RANSAC iterations per plane.
+  int max_iterations = 400;
+  /// Probability of drawing at least one all-inlier sample; sets the adaptive iteration count.
+  double confidence = 0.995;
+  /// Stop after this many planes have been extracted (before the connectivity split).
+  int max_planes = 12;
+  /// A reported plane (or connected piece) has at least this many inlier points.
+  int min_inliers = 300;
+  /// Hypotheses are scored on at most this many randomly chosen remaining points (0 = all).
+  int score_sample_size = 1500;
+  /// Split each plane's inliers into connected pieces on the sampled image grid.
+  bool split_connected = true;
+  /// Connectivity: neighbours on the sampled grid within this many grid steps are adjacent.
+  int connectivity_radius = 2;
+  /// Connectivity: adjacent inliers farther apart than this in 3D are not connected, metres.
+  double connectivity_max_gap_m = 0.10;
+  /// Seed of the deterministic random generator (same seed and input -> same planes).
+  int seed = 42;
+
+  /// Throws std::invalid_argument for a value outside its meaningful range.
+  void Validate() const;
+  template <class Self, class V>
+  static void VisitFields(Self& self, V& v) {
+    v("distance_threshold_m", self.distance_threshold_m);
+    v("max_iterations", self.max_iterations);
+    v("confidence", self.confidence);
+    v("max_planes", self.max_planes);
+    v("min_inliers", self.min_inliers);
+    v("score_sample_size", self.score_sample_size);
+    v("split_connected", self.split_connected);
+    v("connectivity_radius", self.connectivity_radius);
+    v("connectivity_max_gap_m", self.connectivity_max_gap_m);
+    v("seed", self.seed);
+  }
+};
+
+/// Configuration of the geometric estimator.
+struct PlaneDetectorConfig {
+  /// Plane-extraction method.
+  Method method = Method::kOrganized;
+  /// Down-sampling and distance filtration (both methods).
+  PreprocessConfig preprocess;
+  /// Organized method parameters.
+  OrganizedConfig organized;
+  /// RANSAC method parameters.
+  RansacConfig ransac;
+
+  /// Validates all nested configs; throws std::invalid_argument naming the bad field.
+  void Validate() const;
+  template <class Self, class V>
+  static void VisitFields(Self& self, V& v) {
+    v("method", self.method);
+    v("preprocess", self.preprocess);
+    v("organized", self.organized);
+    v("ransac", self.ransac);
+  }
+};
+
+/// The geometric estimator: finds the planes of one depth image. Keeps scratch buffers between
+/// calls, so use one instance per thread.
+class PlaneDetector {
+ public:
+  /// Validates `config` (throws std::invalid_argument).
+  explicit PlaneDetector(const PlaneDetectorConfig& config = {});
+  ~PlaneDetector();
+  PlaneDetector(const PlaneDetector& other);
+  PlaneDetector& operator=(const PlaneDetector& other);
+  PlaneDetector(PlaneDetector&&) noexcept;
+  PlaneDetector& operator=(PlaneDetector&&) noexcept;
+
+  /// Detects planes in `depth` (raw values with their scale; raw 0 and 65535 are invalid).
+  /// `camera` holds the intrinsics of `depth`; its width/height must equal the image's, else
+  /// std::invalid_argument. Returns canonical camera-frame planes (d > 0) sorted by inlier count,
+  /// largest first, with id == index; an empty list when nothing planar is found.
+  PlaneDetectionResult Detect(const DepthImage& depth, const PinholeCamera& camera);
+
+  /// The validated configuration.
+  const PlaneDetectorConfig& config() const { return config_; }
+
+ private:
+  struct Scratch;
+  PlaneDetectorConfig config_;
+  std::unique_ptr<Scratch> scratch_;
 };
 
 }  // namespace strux::detection

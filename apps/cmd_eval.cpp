@@ -1,0 +1,115 @@
+/// strux eval: metrics against ground truth. `strux eval frames --gt DIR --pred OUT`: frame-level
+/// precision / recall / F1 of the building components of `strux detect --segmenter ...` against a
+/// strux synth sequence, as in the paper's Table III.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "apps/commands.hpp"
+
+#ifdef STRUX_HAS_EVAL
+#include "eval/synth_eval.hpp"
+#endif
+
+namespace strux::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct EvalOptions {
+  std::vector<std::string> gt;
+  std::vector<std::string> pred;
+  std::string csv;
+  std::string json;
+  double angle_tol_deg = 10.0;
+  double offset_tol_m = 0.10;
+  double min_coverage = 0.30;
+  int min_pixels = 1000;
+};
+
+#ifdef STRUX_HAS_EVAL
+/// (gt, pred) pairs: given pairwise, or one folder of sequences each (GT/<name>/scene.json with
+/// PRED/<name>/components.jsonl).
+std::vector<std::pair<std::string, std::string>> Pairs(const EvalOptions& o) {
+  if (o.gt.size() != o.pred.size())
+    throw std::runtime_error("give --gt and --pred the same number of times");
+  std::vector<std::pair<std::string, std::string>> out;
+  for (size_t i = 0; i < o.gt.size(); ++i) {
+    if (fs::exists(fs::path(o.gt[i]) / "scene.json")) {
+      out.emplace_back(o.gt[i], o.pred[i]);
+      continue;
+    }
+    if (!fs::is_directory(o.gt[i]))
+      throw std::runtime_error(o.gt[i] + ": no such ground-truth folder");
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(o.gt[i]))
+      if (fs::exists(e.path() / "scene.json")) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    if (names.empty())
+      throw std::runtime_error(o.gt[i] + ": neither scene.json nor sequence folders with one");
+    for (const auto& n : names)
+      out.emplace_back((fs::path(o.gt[i]) / n).string(), (fs::path(o.pred[i]) / n).string());
+  }
+  return out;
+}
+
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
+  if (!f) throw std::runtime_error(path + ": cannot write");
+}
+
+void RunEvalFrames(const EvalOptions& o) {
+  eval::FrameEvalConfig cfg;
+  cfg.angle_tol_deg = o.angle_tol_deg;
+  cfg.offset_tol_m = o.offset_tol_m;
+  cfg.min_coverage = o.min_coverage;
+  cfg.min_visible_pixels = o.min_pixels;
+  cfg.Validate();
+  std::vector<eval::SequenceResult> results;
+  for (const auto& [gt, pred] : Pairs(o)) {
+    results.push_back(eval::EvaluateSynthSequence(gt, pred, cfg));
+    if (results.back().sequence.empty()) results.back().sequence = fs::path(gt).filename();
+  }
+  std::fputs(eval::FormatTable(results).c_str(), stdout);
+  if (!o.csv.empty()) WriteText(o.csv, eval::FormatCsv(results));
+  if (!o.json.empty()) WriteText(o.json, eval::FormatJson(results));
+}
+#endif
+
+}  // namespace
+
+void RegisterEval(CLI::App& app) {
+  CLI::App* sub = app.add_subcommand("eval", "Metrics against ground truth");
+  sub->require_subcommand(1);
+  auto o = std::make_shared<EvalOptions>();
+  CLI::App* frames = sub->add_subcommand(
+      "frames", "Frame-level precision/recall/F1 of components against strux synth ground truth");
+  frames->add_option("--gt", o->gt, "strux synth sequence folder (or a folder of them)")
+      ->required();
+  frames->add_option("--pred", o->pred,
+                     "strux detect --segmenter output folder (or a folder of them)")
+      ->required();
+  frames->add_option("--csv", o->csv, "Also write the table as CSV");
+  frames->add_option("--json", o->json, "Also write the table as JSON");
+  frames->add_option("--angle-tol-deg", o->angle_tol_deg, "Max normal angle of a TP, degrees");
+  frames->add_option("--offset-tol-m", o->offset_tol_m, "Max offset difference of a TP, metres");
+  frames->add_option("--min-coverage", o->min_coverage,
+                     "Min fraction of a component's visible pixels a TP covers");
+  frames->add_option("--min-pixels", o->min_pixels,
+                     "Components with fewer visible pixels are not evaluated");
+  frames->callback([o]() {
+#ifdef STRUX_HAS_EVAL
+    RunEvalFrames(*o);
+#else
+    throw std::runtime_error("strux was built without strux::eval (needs strux::synth_io)");
+#endif
+  });
+}
+
+}  // namespace strux::apps

@@ -1,0 +1,97 @@
+/// strux synth: renders a synthetic RGB-D sequence of a preset or user scene in the TUM layout
+/// with full ground truth (docs/formats.md).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "apps/commands.hpp"
+#include "synth/presets.hpp"
+#include "synth/scene_io.hpp"
+#include "synth/sequence.hpp"
+
+namespace strux::apps {
+namespace {
+
+struct SynthOptions {
+  std::string preset = "room";
+  std::string scene_file;
+  std::string out_dir;
+  std::string seg_noise = "medium";
+  bool no_seg = false;
+  bool dump_scene = false;
+  bool list_presets = false;
+  bool no_noise = false;
+  bool quiet = false;
+  synth::SynthConfig config;
+};
+
+void RunSynth(const SynthOptions& o) {
+  if (o.list_presets) {
+    for (const auto& n : synth::PresetNames()) std::printf("%s\n", n.c_str());
+    return;
+  }
+  const synth::SceneDescription desc = o.scene_file.empty()
+                                           ? synth::MakePreset(o.preset, o.config.seed)
+                                           : synth::LoadSceneDescription(o.scene_file);
+  if (o.dump_scene) {
+    std::fputs(synth::DumpSceneDescription(desc).c_str(), stdout);
+    return;
+  }
+  if (o.out_dir.empty()) throw std::invalid_argument("strux synth: --out DIR is required");
+  synth::SynthConfig cfg = o.config;
+  cfg.seg_noise = FromString<synth::SegNoiseLevel>(o.seg_noise);
+  cfg.write_seg = !o.no_seg;
+  if (o.no_noise) cfg.render.noise.enabled = false;
+  const auto progress = [&](size_t done, size_t total) {
+    if (!o.quiet && (done % 30 == 0 || done == total)) {
+      std::fprintf(stderr, "\rstrux synth: %zu/%zu frames", done, total);
+      if (done == total) std::fputc('\n', stderr);
+    }
+  };
+  const auto s = synth::WriteSynthSequence(desc, cfg, o.out_dir, progress);
+  std::printf("wrote %zu frames of '%s' (seed %llu) to %s: %zu surfaces, %zu components, "
+              "%zu rooms; median render %.2f ms/frame, total %.2f s\n",
+              s.frames, desc.name.c_str(), static_cast<unsigned long long>(cfg.seed),
+              s.dir.c_str(), s.scene.surfaces.size(), s.scene.components.size(),
+              s.scene.rooms.size(), s.median_render_ms, s.total_s);
+}
+
+}  // namespace
+
+void RegisterSynth(CLI::App& app) {
+  auto opts = std::make_shared<SynthOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "synth", "Render a synthetic RGB-D building sequence (TUM layout + ground truth)");
+  cmd->add_option("--preset", opts->preset,
+                  "Scene preset: room, apartment, l_room, corridors, curved, glass")
+      ->capture_default_str();
+  cmd->add_option("--scene", opts->scene_file, "User scene description (YAML or JSON)")
+      ->excludes(cmd->get_option("--preset"));
+  cmd->add_option("--seed", opts->config.seed, "Seed (scene variation, path, noise)")
+      ->capture_default_str();
+  cmd->add_option("--frames", opts->config.trajectory.frames, "Number of frames (30 Hz)")
+      ->capture_default_str();
+  cmd->add_option("--out", opts->out_dir, "Output folder (created)");
+  cmd->add_option("--seg-noise", opts->seg_noise,
+                  "Segmentation error level of label_pred/: none, low, medium, high")
+      ->capture_default_str();
+  cmd->add_flag("--no-seg", opts->no_seg, "Do not write label_pred/ and confidence/");
+  cmd->add_flag("--no-noise", opts->no_noise, "Exact depth (no Kinect noise model)");
+  cmd->add_flag("--dump-scene", opts->dump_scene, "Print the scene description (YAML) and exit");
+  cmd->add_flag("--list-presets", opts->list_presets, "Print the preset names and exit");
+  cmd->add_option("--fx", opts->config.render.fx, "Focal length x, pixels")->capture_default_str();
+  cmd->add_option("--fy", opts->config.render.fy, "Focal length y, pixels")->capture_default_str();
+  cmd->add_option("--cx", opts->config.render.cx, "Principal point x, pixels")->capture_default_str();
+  cmd->add_option("--cy", opts->config.render.cy, "Principal point y, pixels")->capture_default_str();
+  cmd->add_option("--width", opts->config.render.width, "Image width, pixels")->capture_default_str();
+  cmd->add_option("--height", opts->config.render.height, "Image height, pixels")
+      ->capture_default_str();
+  cmd->add_option("--speed", opts->config.trajectory.speed_mps, "Walking speed, m/s")
+      ->capture_default_str();
+  cmd->add_flag("--quiet", opts->quiet, "No progress output");
+  cmd->callback([opts] { RunSynth(*opts); });
+}
+
+}  // namespace strux::apps

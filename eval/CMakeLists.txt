@@ -1,0 +1,8 @@
+# strux::eval: frame-level component metrics against strux synth ground truth (Table III).
+if(TARGET strux::synth_io)
+  strux_add_library(NAME eval SOURCES frame_eval.cpp synth_eval.cpp
+                    PUBLIC_DEPS strux::geometry
+                    PRIVATE_DEPS strux::synth_io strux::io strux::pipeline
+                                 nlohmann_json::nlohmann_json)
+  target_compile_definitions(strux_eval INTERFACE STRUX_HAS_EVAL)
+endif()

@@ -1,0 +1,75 @@
+#include "eval/frame_eval.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <utility>
+
+namespace strux::eval {
+
+Counts EvaluateFrame(const std::vector<GtView>& gt, const Image<int>& gt_components,
+                     const std::vector<DetectionView>& detections,
+                     const Image<uint16_t>& detection_mask, const FrameEvalConfig& config) {
+  if (gt_components.width != detection_mask.width ||
+      gt_components.height != detection_mask.height) {
+    throw std::invalid_argument("EvaluateFrame: ground-truth image is " +
+                                std::to_string(gt_components.width) + "x" +
+                                std::to_string(gt_components.height) + ", detection mask " +
+                                std::to_string(detection_mask.width) + "x" +
+                                std::to_string(detection_mask.height));
+  }
+  // Pixel intersections (mask id, component id) in one pass.
+  std::map<std::pair<int, int>, int> inter;
+  for (size_t i = 0; i < detection_mask.data.size(); ++i) {
+    const int m = detection_mask.data[i];
+    const int c = gt_components.data[i];
+    if (m > 0 && c >= 0) ++inter[{m, c}];
+  }
+  struct Pair {
+    size_t det, gt;
+    double coverage;
+  };
+  std::vector<Pair> pairs;
+  for (size_t d = 0; d < detections.size(); ++d) {
+    for (size_t g = 0; g < gt.size(); ++g) {
+      const auto& det = detections[d];
+      const auto& comp = gt[g];
+      if (det.label != comp.label || comp.pixels <= 0) continue;
+      if (det.plane_cam.AngleDeg(comp.plane_cam) > config.angle_tol_deg) continue;
+      if (std::abs(det.plane_cam.d - comp.plane_cam.d) > config.offset_tol_m) continue;
+      const auto it = inter.find({det.mask_id, comp.component_id});
+      const double cov = it == inter.end() ? 0.0 : static_cast<double>(it->second) / comp.pixels;
+      if (cov < config.min_coverage) continue;
+      pairs.push_back({d, g, cov});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+    if (a.coverage != b.coverage) return a.coverage > b.coverage;
+    return a.det != b.det ? a.det < b.det : a.gt < b.gt;
+  });
+  std::vector<int> gt_taken(gt.size(), 0);
+  std::vector<int> det_credit(detections.size(), 0), det_dontcare(detections.size(), 0);
+  for (const Pair& p : pairs) {
+    if (gt[p.gt].pixels < config.min_visible_pixels) {
+      det_dontcare[p.det] = 1;
+      continue;
+    }
+    if (gt_taken[p.gt]) continue;
+    gt_taken[p.gt] = 1;
+    det_credit[p.det] = 1;
+  }
+  Counts c;
+  for (size_t g = 0; g < gt.size(); ++g) {
+    if (gt[g].pixels < config.min_visible_pixels) continue;
+    ++c.visible;
+    (gt_taken[g] ? c.tp : c.fn)++;
+  }
+  for (size_t d = 0; d < detections.size(); ++d) {
+    if (det_credit[d]) ++c.tp_det;
+    else if (det_dontcare[d]) ++c.ignored;
+    else ++c.fp;
+  }
+  return c;
+}
+
+}  // namespace strux::eval

@@ -1,0 +1,102 @@
+#include "io/components_writer.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+
+#include "io/errors.hpp"
+
+namespace strux::io {
+namespace {
+
+nlohmann::ordered_json Vec3(const Eigen::Vector3d& v) {
+  return nlohmann::ordered_json::array({v.x(), v.y(), v.z()});
+}
+
+}  // namespace
+
+nlohmann::ordered_json ComponentsRecordJson(const pipeline::FrameResult& r) {
+  nlohmann::ordered_json j;
+  j["frame"] = r.frame_index;
+  j["timestamp"] = r.timestamp;
+  j["time_ms"] = r.timings.PipelineMs();
+  j["segment_ms"] = r.timings.segment_ms;
+  j["up_cam"] = Vec3(r.up_cam);
+  j["up_source"] = ToString(r.up_source);
+  auto comps = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < r.components.size(); ++i) {
+    const auto& c = r.components[i];
+    nlohmann::ordered_json jc;
+    jc["id"] = i;
+    jc["label"] = ToString(c.label);
+    jc["normal"] = Vec3(c.plane_cam.normal);
+    jc["d"] = c.plane_cam.d;
+    jc["centroid"] = Vec3(c.centroid_cam);
+    if (c.plane_world) {
+      jc["normal_world"] = Vec3(c.plane_world->normal);
+      jc["d_world"] = c.plane_world->d;
+    }
+    jc["inliers"] = c.inliers;
+    jc["score"] = c.score;
+    comps.push_back(std::move(jc));
+  }
+  j["components"] = std::move(comps);
+  auto rej = nlohmann::ordered_json::array();
+  for (const auto& rp : r.rejected) {
+    nlohmann::ordered_json jr;
+    jr["normal"] = Vec3(rp.plane_cam.normal);
+    jr["d"] = rp.plane_cam.d;
+    jr["label"] = ToString(rp.label);
+    jr["reason"] = ToString(rp.reason);
+    rej.push_back(std::move(jr));
+  }
+  j["rejected"] = std::move(rej);
+  return j;
+}
+
+Image<uint16_t> ComponentMask(const pipeline::FrameResult& r) {
+  Image<uint16_t> mask(r.width, r.height, 1, 0);
+  for (size_t i = 0; i < r.components.size(); ++i) {
+    for (const int pi : r.components[i].plane_indices) {
+      if (pi < 0 || static_cast<size_t>(pi) >= r.planes.size()) continue;
+      for (const int32_t p : r.planes[static_cast<size_t>(pi)].inlier_pixels) {
+        if (p >= 0 && static_cast<size_t>(p) < mask.data.size())
+          mask.data[static_cast<size_t>(p)] = static_cast<uint16_t>(i + 1);
+      }
+    }
+  }
+  return mask;
+}
+
+std::string ComponentMaskPath(const std::string& out_dir, size_t frame_index) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06zu.png", frame_index);
+  return (std::filesystem::path(out_dir) / "masks" / name).string();
+}
+
+void WriteComponentMask(const std::string& path, const Image<uint16_t>& mask) {
+  std::error_code ec;
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+  const cv::Mat m(mask.height, mask.width, CV_16UC1, const_cast<uint16_t*>(mask.data.data()));
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path, m);
+  } catch (const cv::Exception& e) {
+    throw InputError(path, std::string("cannot write mask: ") + e.what());
+  }
+  if (!ok) throw InputError(path, "cannot write mask");
+}
+
+Image<uint16_t> ReadComponentMask(const std::string& path) {
+  const cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (m.empty()) throw BadFrameError(path, "missing or unreadable component mask");
+  if (m.type() != CV_16UC1) throw BadFrameError(path, "component mask must be 16-bit grey");
+  Image<uint16_t> out(m.cols, m.rows, 1, 0);
+  for (int v = 0; v < m.rows; ++v) {
+    const auto* row = m.ptr<uint16_t>(v);
+    std::copy(row, row + m.cols, out.data.begin() + static_cast<size_t>(v) * m.cols);
+  }
+  return out;
+}
+
+}  // namespace strux::io

@@ -1,0 +1,111 @@
+#include "io/trajectory.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace strux::io {
+namespace {
+
+/// Parses a whole token as a double (strtod accepts "nan" and "inf", which we want to see).
+bool ParseDouble(const std::string& s, double& out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size();
+}
+
+}  // namespace
+
+Trajectory ReadTumTrajectory(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw BadDatasetError(path, "cannot open trajectory file");
+  Trajectory traj;
+  traj.path = path;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream ss(line);
+    std::string tok;
+    double v[8];
+    int n = 0;
+    while (ss >> tok) {
+      if (n == 8 || !ParseDouble(tok, v[n])) {
+        n = -1;
+        break;
+      }
+      ++n;
+    }
+    if (n != 8) {
+      throw BadDatasetError(path, "line " + std::to_string(line_no) +
+                                      ": expected 'timestamp tx ty tz qx qy qz qw', got '" +
+                                      line + "'");
+    }
+    if (!std::isfinite(v[0])) {
+      throw BadDatasetError(path, "line " + std::to_string(line_no) + ": non-finite timestamp");
+    }
+    StampedPose p;
+    p.timestamp = v[0];
+    p.line = line_no;
+    p.t_world_camera = {v[1], v[2], v[3]};
+    // TUM stores qx qy qz qw; Eigen's constructor takes w first.
+    Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
+    p.finite = p.t_world_camera.allFinite() && q.coeffs().allFinite() && q.norm() > 1e-9;
+    if (p.finite) q.normalize();
+    p.q_world_camera = q;
+    traj.samples.push_back(p);
+  }
+  std::stable_sort(traj.samples.begin(), traj.samples.end(),
+                   [](const StampedPose& a, const StampedPose& b) {
+                     return a.timestamp < b.timestamp;
+                   });
+  return traj;
+}
+
+InterpolatedPose InterpolatePose(const Trajectory& trajectory, double t) {
+  InterpolatedPose out;
+  const auto& s = trajectory.samples;
+  if (s.empty() || t < s.front().timestamp || t > s.back().timestamp) return out;
+  // First sample with timestamp >= t; t is inside the range so `hi` exists.
+  auto hi = std::lower_bound(s.begin(), s.end(), t, [](const StampedPose& p, double time) {
+    return p.timestamp < time;
+  });
+  auto lo = hi;
+  if (hi->timestamp > t) lo = hi - 1;
+  for (const auto* p : {&*lo, &*hi}) {
+    if (!p->finite) {
+      out.problem = "line " + std::to_string(p->line) + ": pose has non-finite values";
+      return out;
+    }
+  }
+  const double span = hi->timestamp - lo->timestamp;
+  const double a = span > 0.0 ? (t - lo->timestamp) / span : 0.0;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = lo->q_world_camera.slerp(a, hi->q_world_camera).normalized().toRotationMatrix();
+  T.translation() = (1.0 - a) * lo->t_world_camera + a * hi->t_world_camera;
+  out.T_world_camera = T;
+  return out;
+}
+
+void WriteTumTrajectory(const std::string& path, const std::vector<StampedPose>& samples) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path, "cannot open trajectory file for writing");
+  out << "# timestamp tx ty tz qx qy qz qw\n";
+  char buf[256];
+  for (const auto& p : samples) {
+    const auto& q = p.q_world_camera;
+    std::snprintf(buf, sizeof(buf), "%.6f %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", p.timestamp,
+                  p.t_world_camera.x(), p.t_world_camera.y(), p.t_world_camera.z(), q.x(), q.y(),
+                  q.z(), q.w());
+    out << buf;
+  }
+  if (!out) throw InputError(path, "write failed");
+}
+
+}  // namespace strux::io

@@ -1,0 +1,80 @@
+#pragma once
+/// \file component.hpp
+/// Value types of stages 3-4: candidate planes with labels, building components, and rejected
+/// planes with the reason they were dropped.
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "strux/geometry/config.hpp"
+#include "strux/geometry/plane.hpp"
+#include "strux/semantics/class_map.hpp"
+
+namespace strux::components {
+
+using semantics::SemanticClass;
+
+/// Why a geometric plane did not become a building component.
+enum class RejectReason {
+  kNoSemanticMatch,       ///< Fusion: no semantic plane agrees with it (not validated).
+  kNotBuildingClass,      ///< Dangling removal: its label is not wall or floor.
+  kOblique,               ///< Geometry-only labelling: neither horizontal nor vertical.
+  kFloorNotHorizontal,    ///< A floor whose normal is tilted from up beyond tolerance.
+  kFloorNotBelowCamera,   ///< A floor that faces down or is not below the camera.
+  kAboveFloor,            ///< Horizontal, but more than a step above the floor (table, bed).
+  kWallNotVertical,       ///< A wall whose normal is not horizontal within tolerance.
+  kWallNotPerpendicular,  ///< A wall not perpendicular to this frame's floor.
+  kTooSmall,              ///< Fewer inliers than the validation minimum.
+};
+
+/// A geometric plane with a label, before structural validation.
+struct Candidate {
+  int plane_index = -1;     ///< Index into the frame's geometric planes.
+  SemanticClass label = SemanticClass::kNone;  ///< Label from fusion or from geometry.
+  int semantic_index = -1;  ///< Matched semantic plane, -1 when labelled from geometry.
+  double score = 0.0;       ///< Match score in [0, 1] (geometry-only: 1 - angle / tolerance).
+};
+
+/// A building component found in one frame.
+struct Component {
+  SemanticClass label = SemanticClass::kNone;  ///< kWall or kFloor.
+  int plane_index = -1;                ///< Index into the frame's geometric planes (the largest
+                                       ///< when several coplanar pieces were merged).
+  std::vector<int> plane_indices;      ///< All geometric planes making up this component.
+  int semantic_index = -1;             ///< Matched semantic plane, or -1.
+  Plane plane_cam;                     ///< Canonical camera-frame plane (d > 0).
+  Eigen::Vector3d centroid_cam = Eigen::Vector3d::Zero();  ///< Inlier centroid, metres.
+  std::optional<Plane> plane_world;    ///< The plane in the world frame, when the pose is known.
+  int inliers = 0;                     ///< Inlier pixels of the geometric plane.
+  double score = 0.0;                  ///< Fusion score in [0, 1].
+};
+
+/// A plane that was dropped, with its reason.
+struct RejectedPlane {
+  int plane_index = -1;                        ///< Index into the frame's geometric planes.
+  Plane plane_cam;                             ///< Canonical camera-frame plane.
+  SemanticClass label = SemanticClass::kNone;  ///< Label it had when rejected.
+  RejectReason reason = RejectReason::kNoSemanticMatch;  ///< Why.
+};
+
+}  // namespace strux::components
+
+namespace strux {
+template <>
+struct EnumNames<components::RejectReason> {
+  using R = components::RejectReason;
+  static constexpr std::array<std::pair<R, const char*>, 9> kTable{
+      {{R::kNoSemanticMatch, "no_semantic_match"},
+       {R::kNotBuildingClass, "not_building_class"},
+       {R::kOblique, "oblique"},
+       {R::kFloorNotHorizontal, "floor_not_horizontal"},
+       {R::kFloorNotBelowCamera, "floor_not_below_camera"},
+       {R::kAboveFloor, "above_floor"},
+       {R::kWallNotVertical, "wall_not_vertical"},
+       {R::kWallNotPerpendicular, "wall_not_perpendicular"},
+       {R::kTooSmall, "too_small"}}};
+};
+}  // namespace strux

@@ -1,0 +1,497 @@
+/// \file organized.cpp
+/// Organized plane detection on the depth grid (CAPE / PEAC style):
+///  1. fused back-projection + distance filtration + per-cell running sums (one pass),
+///  2. per-cell least-squares fit and planarity test against the depth noise sigma(z),
+///  3. seeding by lowest cell MSE and region growing over the 4-neighbour cell graph with an
+///     explicit queue (O(1) merges of running sums),
+///  4. merging of adjacent regions lying on the same plane,
+///  5. pixel-level refinement of the non-planar cells bordering a plane,
+///  6. final least-squares refit of every region.
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <vector>
+
+#include "strux/detection/detector_internal.hpp"
+
+namespace strux::detection::internal {
+
+namespace {
+
+/// sigma(z) of the axial depth noise model, metres.
+struct NoiseModel {
+  float a, b, z0;
+  float Sigma(float z) const { return a + b * (z - z0) * (z - z0); }
+};
+
+/// Converts float cell sums to double running sums.
+PlaneStats ToStats(const CellSums& c) {
+  PlaneStats s;
+  s.count = c.n;
+  s.sum = Eigen::Vector3d(c.sx, c.sy, c.sz);
+  s.sum_outer << c.sxx, c.sxy, c.sxz, c.sxy, c.syy, c.syz, c.sxz, c.syz, c.szz;
+  return s;
+}
+
+/// A plane in the working form of region growing (float, camera frame).
+struct WorkPlane {
+  Eigen::Vector3f n = Eigen::Vector3f::UnitZ();
+  float d = 0.0f;
+};
+
+/// Least-squares plane of running sums (normal toward the camera).
+bool FitWork(const PlaneStats& s, WorkPlane* out) {
+  const auto fit = s.Fit();
+  if (!fit) return false;
+  out->n = fit->plane.normal.cast<float>();
+  out->d = static_cast<float>(fit->plane.d);
+  return true;
+}
+
+/// One region being grown.
+struct Region {
+  PlaneStats stats;          ///< Sums of the region's cells (and later refined pixels).
+  WorkPlane plane;           ///< Current fit.
+  double count_at_fit = 0;   ///< stats.count when `plane` was fitted.
+  std::vector<int32_t> cells;
+  int parent = -1;           ///< Union-find parent during region merging (-1 = root).
+  int merged_into = -1;      ///< Region this one was folded into (-1 = none).
+  bool alive = true;
+};
+
+int FindRoot(std::vector<Region>& regions, int r) {
+  while (regions[r].parent >= 0) {
+    const int p = regions[r].parent;
+    if (regions[p].parent >= 0) regions[r].parent = regions[p].parent;  // path halving
+    r = p;
+  }
+  return r;
+}
+
+}  // namespace
+
+std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const PinholeCamera& camera,
+                                           const PreprocessConfig& pre, const OrganizedConfig& cfg,
+                                           OrganizedScratch& s) {
+  const int W = depth.width(), H = depth.height();
+  const int st = pre.stride_px;
+  const int sw = (W + st - 1) / st, sh = (H + st - 1) / st;  // sampled grid
+  const int cs = cfg.cell_size_px / st;                       // cell edge, sampled pixels
+  const int gw = (sw + cs - 1) / cs, gh = (sh + cs - 1) / cs;  // cell grid
+  const int ncells = gw * gh;
+  const NoiseModel noise{static_cast<float>(cfg.noise_a_m), static_cast<float>(cfg.noise_b_per_m),
+                         static_cast<float>(cfg.noise_z0_m)};
+
+  // ---- 1. Fused back-projection, range filter and per-cell sums. ----
+  s.x_of_col.resize(sw);
+  for (int i = 0; i < sw; ++i) {
+    s.x_of_col[i] = static_cast<float>((i * st - camera.cx) / camera.fx);
+  }
+  s.z.resize(static_cast<size_t>(sw) * sh);
+  s.sums.assign(ncells, CellSums{0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
+  const float inv_scale = static_cast<float>(1.0 / depth.depth_scale);
+  const float zmin = static_cast<float>(pre.min_depth_m), zmax = static_cast<float>(pre.max_depth_m);
+  const float rmin2 = zmin * zmin, rmax2 = zmax * zmax;
+  const uint16_t* raw = depth.raw.data.data();
+  for (int j = 0; j < sh; ++j) {
+    const int v = j * st;
+    const float yf = static_cast<float>((v - camera.cy) / camera.fy);
+    const uint16_t* row = raw + static_cast<size_t>(v) * W;
+    float* zrow = s.z.data() + static_cast<size_t>(j) * sw;
+    // Depth in metres with invalid / out-of-range pixels set to 0 (vectorizable).
+    if (pre.euclidean_range) {
+      for (int i = 0; i < sw; ++i) {
+        const uint16_t r = row[i * st];
+        const float z = static_cast<float>(r) * inv_scale;
+        const float xf = s.x_of_col[i];
+        const float r2 = z * z * (1.0f + xf * xf + yf * yf);
+        zrow[i] = (r != 0 && r != 65535 && r2 >= rmin2 && r2 <= rmax2) ? z : 0.0f;
+      }
+    } else {
+      for (int i = 0; i < sw; ++i) {
+        const uint16_t r = row[i * st];
+        const float z = static_cast<float>(r) * inv_scale;
+        zrow[i] = (r != 0 && r != 65535 && z >= zmin && z <= zmax) ? z : 0.0f;
+      }
+    }
+    CellSums* cell_row = s.sums.data() + static_cast<size_t>(j / cs) * gw;
+    for (int gx = 0; gx < gw; ++gx) {
+      const int i0 = gx * cs, i1 = std::min(sw, i0 + cs);
+      // Sums relative to the ray through the cell corner are not needed: float is ample for
+      // 100 points; accumulate x = xf z, y = yf z on the fly.
+      float n = 0, sx = 0, sz = 0, sxx = 0, sxz = 0, szz = 0;
+      for (int i = i0; i < i1; ++i) {
+        const float z = zrow[i];
+        const float x = s.x_of_col[i] * z;
+        n += z > 0.0f ? 1.0f : 0.0f;
+        sx += x;
+        sz += z;
+        sxx += x * x;
+        sxz += x * z;
+        szz += z * z;
+      }
+      // y = yf z within one row, so its sums follow from the z sums.
+      CellSums& c = cell_row[gx];
+      c.n += n;
+      c.sx += sx;
+      c.sy += yf * sz;
+      c.sz += sz;
+      c.sxx += sxx;
+      c.sxy += yf * sxz;
+      c.sxz += sxz;
+      c.syy += yf * yf * szz;
+      c.syz += yf * szz;
+      c.szz += szz;
+    }
+  }
+
+  // ---- 2. Per-cell fit and planarity test. ----
+  s.planar.assign(ncells, 0);
+  s.cell_normal.resize(3 * static_cast<size_t>(ncells));
+  s.cell_mean.resize(3 * static_cast<size_t>(ncells));
+  s.cell_cov.resize(6 * static_cast<size_t>(ncells));
+  s.cell_mse.resize(ncells);
+  s.cell_sigma.resize(ncells);
+  s.order.clear();
+  const float planarity2 =
+      static_cast<float>(cfg.planarity_sigma_factor * cfg.planarity_sigma_factor);
+  for (int gy = 0; gy < gh; ++gy) {
+    const int rows = std::min(sh, (gy + 1) * cs) - gy * cs;
+    for (int gx = 0; gx < gw; ++gx) {
+      const int c = gy * gw + gx;
+      const int cols = std::min(sw, (gx + 1) * cs) - gx * cs;
+      const CellSums& cc = s.sums[c];
+      if (cc.n < 3.0f || cc.n < static_cast<float>(cfg.min_valid_fraction * rows * cols)) continue;
+      const float inv = 1.0f / cc.n;
+      const Eigen::Vector3f m(cc.sx * inv, cc.sy * inv, cc.sz * inv);
+      Eigen::Matrix3f cov;
+      cov(0, 0) = cc.sxx * inv - m.x() * m.x();
+      cov(0, 1) = cc.sxy * inv - m.x() * m.y();
+      cov(0, 2) = cc.sxz * inv - m.x() * m.z();
+      cov(1, 1) = cc.syy * inv - m.y() * m.y();
+      cov(1, 2) = cc.syz * inv - m.y() * m.z();
+      cov(2, 2) = cc.szz * inv - m.z() * m.z();
+      cov(1, 0) = cov(0, 1);
+      cov(2, 0) = cov(0, 2);
+      cov(2, 1) = cov(1, 2);
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> es;
+      es.computeDirect(cov);
+      const float mse = std::max(0.0f, es.eigenvalues()(0));
+      const float sigma = noise.Sigma(m.z());
+      float* cv = &s.cell_cov[6 * static_cast<size_t>(c)];
+      cv[0] = cov(0, 0);
+      cv[1] = cov(0, 1);
+      cv[2] = cov(0, 2);
+      cv[3] = cov(1, 1);
+      cv[4] = cov(1, 2);
+      cv[5] = cov(2, 2);
+      Eigen::Vector3f nrm = es.eigenvectors().col(0);
+      if (nrm.dot(m) > 0.0f) nrm = -nrm;  // toward the camera
+      s.cell_normal[3 * c] = nrm.x();
+      s.cell_normal[3 * c + 1] = nrm.y();
+      s.cell_normal[3 * c + 2] = nrm.z();
+      s.cell_mean[3 * c] = m.x();
+      s.cell_mean[3 * c + 1] = m.y();
+      s.cell_mean[3 * c + 2] = m.z();
+      s.cell_mse[c] = mse;
+      s.cell_sigma[c] = sigma;
+      // A degenerate cell (points along a line) has a second eigenvalue as small as the first.
+      if (mse < planarity2 * sigma * sigma && es.eigenvalues()(1) > mse) {
+        s.planar[c] = 1;
+        s.order.push_back(c);
+      }
+    }
+  }
+  std::sort(s.order.begin(), s.order.end(), [&](int32_t a, int32_t b) {
+    return s.cell_mse[a] < s.cell_mse[b] || (s.cell_mse[a] == s.cell_mse[b] && a < b);
+  });
+
+#ifdef STRUX_DETECTION_DEBUG
+  STRUX_DETECTION_DEBUG(s, gw, gh);
+#endif
+  // ---- 3. Seeded region growing over the 4-neighbour cell graph (explicit queue). ----
+  s.label.assign(ncells, -1);
+  s.seeded.assign(ncells, 0);
+  std::vector<Region> regions;
+  const float cos_merge = static_cast<float>(std::cos(cfg.merge_angle_deg * M_PI / 180.0));
+  const float merge_off = static_cast<float>(cfg.merge_offset_m);
+  const float merge_k = static_cast<float>(cfg.merge_sigma_factor);
+  // Mean squared distance of cell c's points to plane p, from the cell's covariance (O(1)).
+  auto cell_ms_dist = [&](int c, const WorkPlane& p) {
+    const float* cv = &s.cell_cov[6 * static_cast<size_t>(c)];
+    const float* m = &s.cell_mean[3 * static_cast<size_t>(c)];
+    const Eigen::Vector3f& n = p.n;
+    const float var = n.x() * n.x() * cv[0] + n.y() * n.y() * cv[3] + n.z() * n.z() * cv[5] +
+                      2.0f * (n.x() * n.y() * cv[1] + n.x() * n.z() * cv[2] + n.y() * n.z() * cv[4]);
+    const float off = n.x() * m[0] + n.y() * m[1] + n.z() * m[2] + p.d;
+    return var + off * off;
+  };
+  for (const int32_t seed : s.order) {
+    if (s.label[seed] >= 0 || s.seeded[seed]) continue;
+    s.seeded[seed] = 1;
+    const int rid = static_cast<int>(regions.size());
+    regions.emplace_back();
+    Region& R = regions.back();
+    R.stats = ToStats(s.sums[seed]);
+    R.plane.n = Eigen::Vector3f(s.cell_normal[3 * seed], s.cell_normal[3 * seed + 1],
+                                s.cell_normal[3 * seed + 2]);
+    R.plane.d = -R.plane.n.dot(Eigen::Vector3f(s.cell_mean[3 * seed], s.cell_mean[3 * seed + 1],
+                                               s.cell_mean[3 * seed + 2]));
+    R.count_at_fit = R.stats.count;
+    s.label[seed] = rid;
+    R.cells.push_back(seed);
+    s.queue.clear();
+    s.queue.push_back(seed);
+    for (size_t qi = 0; qi < s.queue.size(); ++qi) {
+      const int c = s.queue[qi];
+      const int cx = c % gw, cy = c / gw;
+      const int nb[4] = {cx > 0 ? c - 1 : -1, cx + 1 < gw ? c + 1 : -1, cy > 0 ? c - gw : -1,
+                         cy + 1 < gh ? c + gw : -1};
+      for (const int q : nb) {
+        if (q < 0 || !s.planar[q] || s.label[q] >= 0) continue;
+        const float cosang = R.plane.n.x() * s.cell_normal[3 * q] +
+                             R.plane.n.y() * s.cell_normal[3 * q + 1] +
+                             R.plane.n.z() * s.cell_normal[3 * q + 2];
+        if (cosang < cos_merge) continue;
+        const float tol = merge_off + merge_k * s.cell_sigma[q];
+        if (cell_ms_dist(q, R.plane) > tol * tol) continue;
+        s.label[q] = rid;
+        R.cells.push_back(q);
+        R.stats.Merge(ToStats(s.sums[q]));
+        s.queue.push_back(q);
+        // Refit when the region has grown by a quarter (amortized O(1) per merge).
+        if (R.stats.count > 1.25 * R.count_at_fit) {
+          FitWork(R.stats, &R.plane);
+          R.count_at_fit = R.stats.count;
+        }
+      }
+    }
+    if (static_cast<int>(R.cells.size()) < cfg.min_region_cells) {
+      // Too small to be a region: release its cells (they may still join a later region or be
+      // refined into a neighbour) but never seed from them again.
+      for (const int c : R.cells) {
+        s.label[c] = -1;
+        s.seeded[c] = 1;
+      }
+      regions.pop_back();
+      continue;
+    }
+    FitWork(R.stats, &R.plane);
+    R.count_at_fit = R.stats.count;
+  }
+
+  // ---- 4. Merge regions on the same plane that touch (within one cell gap), or that are only
+  // separated in the image by things in front of the plane (occluders such as a chair in front
+  // of the floor): both are one physical surface. ----
+  const float cos_rmerge = static_cast<float>(std::cos(cfg.region_merge_angle_deg * M_PI / 180.0));
+  const float rmerge_off = static_cast<float>(cfg.region_merge_offset_m);
+  auto same_plane = [&](int a, int b) {
+    const Region& A = regions[a];
+    const Region& B = regions[b];
+    if (A.plane.n.dot(B.plane.n) < cos_rmerge) return false;
+    const Eigen::Vector3f ca = (A.stats.sum / A.stats.count).cast<float>();
+    const Eigen::Vector3f cb = (B.stats.sum / B.stats.count).cast<float>();
+    return std::abs(B.plane.n.dot(ca) + B.plane.d) < rmerge_off &&
+           std::abs(A.plane.n.dot(cb) + A.plane.d) < rmerge_off;
+  };
+  // Folds every region into its union-find root and refits the roots.
+  auto apply_merges = [&]() {
+    bool any = false;
+    for (int r = 0; r < static_cast<int>(regions.size()); ++r) {
+      const int root = FindRoot(regions, r);
+      if (root == r) continue;
+      Region& dst = regions[root];
+      Region& src = regions[r];
+      dst.stats.Merge(src.stats);
+      dst.cells.insert(dst.cells.end(), src.cells.begin(), src.cells.end());
+      src.cells.clear();
+      src.stats = PlaneStats();
+      src.alive = false;
+      src.parent = -1;
+      src.merged_into = root;
+      any = true;
+    }
+    if (!any) return;
+    for (int c = 0; c < ncells; ++c) {
+      int l = s.label[c];
+      if (l < 0) continue;
+      while (regions[l].merged_into >= 0) l = regions[l].merged_into;
+      s.label[c] = l;
+    }
+    for (Region& R : regions) {
+      if (R.alive) FitWork(R.stats, &R.plane);
+    }
+  };
+  if (regions.size() > 1) {
+    for (int gy = 0; gy < gh; ++gy) {
+      for (int gx = 0; gx < gw; ++gx) {
+        const int c = gy * gw + gx;
+        const int a = s.label[c];
+        if (a < 0) continue;
+        const int cand[4] = {gx + 1 < gw ? c + 1 : -1, gx + 2 < gw ? c + 2 : -1,
+                             gy + 1 < gh ? c + gw : -1, gy + 2 < gh ? c + 2 * gw : -1};
+        for (const int q : cand) {
+          if (q < 0) continue;
+          const int b = s.label[q];
+          if (b < 0 || b == a) continue;
+          const int ra = FindRoot(regions, a), rb = FindRoot(regions, b);
+          if (ra == rb || !same_plane(a, b)) continue;
+          regions[std::max(ra, rb)].parent = std::min(ra, rb);
+        }
+      }
+    }
+    apply_merges();
+  }
+  if (cfg.region_merge_occluded && regions.size() > 1) {
+    // Cell of the projected centroid of each region.
+    std::vector<int> centre_cell(regions.size(), -1);
+    for (size_t r = 0; r < regions.size(); ++r) {
+      if (!regions[r].alive) continue;
+      const Eigen::Vector3d c = regions[r].stats.sum / regions[r].stats.count;
+      const int i = std::clamp(static_cast<int>((camera.fx * c.x() / c.z() + camera.cx) / st), 0, sw - 1);
+      const int j = std::clamp(static_cast<int>((camera.fy * c.y() / c.z() + camera.cy) / st), 0, sh - 1);
+      centre_cell[r] = (j / cs) * gw + i / cs;
+    }
+    // True when every cell on the straight cell-grid path between the two centroids is empty,
+    // part of a or b, or has its mean point in front of (or on) plane P.
+    auto path_unoccluded = [&](int a, int b) {
+      const WorkPlane& P = regions[a].plane;
+      const int x0 = centre_cell[a] % gw, y0 = centre_cell[a] / gw;
+      const int x1 = centre_cell[b] % gw, y1 = centre_cell[b] / gw;
+      const int steps = std::max(std::abs(x1 - x0), std::abs(y1 - y0));
+      for (int k = 0; k <= steps; ++k) {
+        const int x = steps ? x0 + (x1 - x0) * k / steps : x0;
+        const int y = steps ? y0 + (y1 - y0) * k / steps : y0;
+        const int c = y * gw + x;
+        const int l = s.label[c];
+        if (l == a || l == b) continue;
+        const CellSums& cc = s.sums[c];
+        if (cc.n < 1.0f) continue;
+        const Eigen::Vector3f m(cc.sx / cc.n, cc.sy / cc.n, cc.sz / cc.n);
+        const float dist = P.n.dot(m) + P.d;  // > 0: between camera and plane
+        if (dist < -(rmerge_off + 3.0f * noise.Sigma(m.z()))) return false;
+      }
+      return true;
+    };
+    for (size_t a = 0; a < regions.size(); ++a) {
+      if (!regions[a].alive) continue;
+      for (size_t b = a + 1; b < regions.size(); ++b) {
+        if (!regions[b].alive) continue;
+        const int ra = FindRoot(regions, static_cast<int>(a));
+        const int rb = FindRoot(regions, static_cast<int>(b));
+        if (ra == rb || !same_plane(static_cast<int>(a), static_cast<int>(b))) continue;
+        if (!path_unoccluded(static_cast<int>(a), static_cast<int>(b)) ||
+            !path_unoccluded(static_cast<int>(b), static_cast<int>(a))) {
+          continue;
+        }
+        regions[std::max(ra, rb)].parent = std::min(ra, rb);
+      }
+    }
+    apply_merges();
+  }
+
+#ifdef STRUX_DETECTION_DEBUG2
+  STRUX_DETECTION_DEBUG2(s);
+#endif
+  // ---- 5. Pixel-level refinement of unassigned cells bordering a plane. ----
+  // Refined pixels are recorded in s.pixel_region (written only inside refined cells).
+  s.refined.assign(ncells, 0);
+  s.pixel_region.resize(static_cast<size_t>(sw) * sh);
+  if (cfg.refine_boundaries && !regions.empty()) {
+    const float refine_k = static_cast<float>(cfg.refine_sigma_factor);
+    for (int gy = 0; gy < gh; ++gy) {
+      for (int gx = 0; gx < gw; ++gx) {
+        const int c = gy * gw + gx;
+        if (s.label[c] >= 0 || s.sums[c].n < 1.0f) continue;
+        int cand[8];
+        int ncand = 0;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int x = gx + dx, y = gy + dy;
+            if ((dx == 0 && dy == 0) || x < 0 || y < 0 || x >= gw || y >= gh) continue;
+            const int l = s.label[y * gw + x];
+            if (l < 0 || std::find(cand, cand + ncand, l) != cand + ncand) continue;
+            cand[ncand++] = l;
+          }
+        }
+        if (ncand == 0) continue;
+        s.refined[c] = 1;
+        const int i0 = gx * cs, i1 = std::min(sw, i0 + cs);
+        const int j0 = gy * cs, j1 = std::min(sh, j0 + cs);
+        for (int j = j0; j < j1; ++j) {
+          const float yf = static_cast<float>((j * st - camera.cy) / camera.fy);
+          const float* zrow = s.z.data() + static_cast<size_t>(j) * sw;
+          int32_t* lrow = s.pixel_region.data() + static_cast<size_t>(j) * sw;
+          for (int i = i0; i < i1; ++i) {
+            lrow[i] = -1;
+            const float z = zrow[i];
+            if (z <= 0.0f) continue;
+            const Eigen::Vector3f p(s.x_of_col[i] * z, yf * z, z);
+            const float tol = refine_k * noise.Sigma(z);
+            int best = -1;
+            float best_d = tol;
+            for (int k = 0; k < ncand; ++k) {
+              const WorkPlane& P = regions[cand[k]].plane;
+              const float dist = std::abs(P.n.dot(p) + P.d);
+              if (dist < best_d) {
+                best_d = dist;
+                best = cand[k];
+              }
+            }
+            if (best < 0) continue;
+            regions[best].stats.Add(p.cast<double>());
+            lrow[i] = best;
+          }
+        }
+      }
+    }
+  }
+
+  // ---- 6. Drop small regions, gather inliers in row-major order, final least-squares refit. ----
+  std::vector<int> out_of_region(regions.size(), -1);
+  std::vector<std::vector<int32_t>> pixels;
+  for (size_t r = 0; r < regions.size(); ++r) {
+    if (!regions[r].alive || regions[r].stats.count < cfg.min_inliers) continue;
+    out_of_region[r] = static_cast<int>(pixels.size());
+    pixels.emplace_back();
+    pixels.back().reserve(static_cast<size_t>(regions[r].stats.count));
+  }
+  if (pixels.empty()) return {};
+  for (int j = 0; j < sh; ++j) {
+    const float* zrow = s.z.data() + static_cast<size_t>(j) * sw;
+    const int32_t* lrow = s.pixel_region.data() + static_cast<size_t>(j) * sw;
+    const int32_t base = static_cast<int32_t>(j * st) * W;
+    const int gy = j / cs;
+    for (int gx = 0; gx < gw; ++gx) {
+      const int c = gy * gw + gx;
+      const int i0 = gx * cs, i1 = std::min(sw, i0 + cs);
+      if (s.label[c] >= 0) {
+        const int o = out_of_region[s.label[c]];
+        if (o < 0) continue;
+        std::vector<int32_t>& px = pixels[o];
+        for (int i = i0; i < i1; ++i) {
+          if (zrow[i] > 0.0f) px.push_back(base + i * st);
+        }
+      } else if (s.refined[c]) {
+        for (int i = i0; i < i1; ++i) {
+          if (lrow[i] < 0) continue;
+          const int o = out_of_region[lrow[i]];
+          if (o >= 0) pixels[o].push_back(base + i * st);
+        }
+      }
+    }
+  }
+  std::vector<DetectedPlane> planes;
+  planes.reserve(pixels.size());
+  for (size_t r = 0; r < regions.size(); ++r) {
+    if (out_of_region[r] < 0) continue;
+    auto dp = DetectedPlaneFromStats(regions[r].stats, std::move(pixels[out_of_region[r]]));
+    if (dp) planes.push_back(std::move(*dp));
+  }
+  return planes;
+}
+
+}  // namespace strux::detection::internal

@@ -1,0 +1,133 @@
+#include "strux/pipeline/pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <utility>
+
+namespace strux::pipeline {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+Pipeline::Pipeline(const PipelineConfig& config, semantics::ClassMap class_map,
+                   std::optional<Eigen::Vector3d> gravity_world)
+    : config_(config),
+      detector_(config.detector),
+      semantic_(config.semantic, std::move(class_map)),
+      validator_(config.validation),
+      gravity_world_(std::move(gravity_world)) {
+  config_.Validate();
+  if (gravity_world_) {
+    if (!(gravity_world_->norm() > 1e-9) || !gravity_world_->allFinite())
+      throw std::invalid_argument("Pipeline: gravity direction must be a finite non-zero vector");
+    gravity_world_->normalize();
+  }
+}
+
+GeometricResult Pipeline::DetectGeometry(const RgbdFrame& frame) {
+  const auto t0 = Clock::now();
+  GeometricResult g;
+  g.detection = detector_.Detect(frame.depth, frame.camera);
+  g.detect_ms = MsSince(t0);
+  return g;
+}
+
+SemanticResult Pipeline::ExtractSemantics(const RgbdFrame& frame,
+                                          const semantics::LabelMap& labels) const {
+  const auto t0 = Clock::now();
+  SemanticResult s;
+  s.semantic = semantic_.Extract(labels, frame.depth, frame.camera, frame.index);
+  s.semantic_ms = MsSince(t0);
+  return s;
+}
+
+FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
+                              SemanticResult semantic) {
+  FrameResult r;
+  r.frame_index = frame.index;
+  r.timestamp = frame.timestamp;
+  r.T_world_camera = frame.T_world_camera;
+  r.width = geometric.detection.width;
+  r.height = geometric.detection.height;
+  r.planes = std::move(geometric.detection.planes);
+  r.has_segmentation = semantic.semantic.has_segmentation;
+  r.timings.detect_ms = geometric.detect_ms;
+  r.timings.segment_ms = semantic.segment_ms;
+  r.timings.semantic_ms = semantic.semantic_ms;
+
+  // Known gravity: from the world frame through the pose, or as given for unposed frames.
+  std::optional<Eigen::Vector3d> up_given;
+  if (gravity_world_) {
+    up_given = frame.T_world_camera
+                   ? Eigen::Vector3d(-(frame.T_world_camera->linear().transpose() * *gravity_world_))
+                   : Eigen::Vector3d(-*gravity_world_);
+  }
+
+  // Stage 3: fusion (validated, labelled planes), or labels from geometry alone (`none`).
+  auto t0 = Clock::now();
+  std::vector<components::Candidate> candidates;
+  std::vector<components::RejectedPlane> rejected;
+  components::UpEstimate up;
+  if (r.has_segmentation) {
+    auto fused = components::Fuse(r.planes, semantic.semantic, r.width, r.height, config_.fusion);
+    candidates = std::move(fused.validated);
+    rejected = std::move(fused.rejected);
+    r.timings.fusion_ms = MsSince(t0);
+    t0 = Clock::now();
+    up = up_given ? components::UpEstimate{*up_given, components::UpSource::kGiven}
+                  : components::EstimateUp(r.planes, candidates, config_.validation);
+  } else {
+    if (up_given) {
+      up = {*up_given, components::UpSource::kGiven};
+    } else {
+      // Gravity from geometry: label against the camera-y prior first, then estimate up.
+      const auto rough = components::LabelFromGeometry(r.planes, -Eigen::Vector3d::UnitY(),
+                                                       config_.validation.gravity_prior_tol_deg);
+      up = components::EstimateUp(r.planes, rough.candidates, config_.validation);
+    }
+    auto labels =
+        components::LabelFromGeometry(r.planes, up.up_cam, config_.validation.geometry_label_tol_deg);
+    candidates = std::move(labels.candidates);
+    rejected = std::move(labels.rejected);
+    r.timings.fusion_ms = MsSince(t0);
+    t0 = Clock::now();
+  }
+  r.semantic_planes = std::move(semantic.semantic.planes);
+  r.up_cam = up.up_cam;
+  r.up_source = up.source;
+
+  // Stage 4: dangling removal + structural validation against gravity and the floor height.
+  components::ValidationContext ctx;
+  ctx.up_cam = up.up_cam;
+  ctx.T_world_camera = frame.T_world_camera;
+  if (frame.T_world_camera && gravity_world_) ctx.up_world = -*gravity_world_;
+  ctx.lowest_floor_height_m = floor_tracker_.lowest();
+  auto validated = validator_.Validate(r.planes, candidates, ctx);
+  if (frame.T_world_camera) floor_tracker_.Update(validated.floor_heights_m);
+  r.components = std::move(validated.components);
+  r.floor_height_m = validated.floor_height_m;
+  rejected.insert(rejected.end(), validated.rejected.begin(), validated.rejected.end());
+  std::sort(rejected.begin(), rejected.end(),
+            [](const components::RejectedPlane& a, const components::RejectedPlane& b) {
+              return a.plane_index < b.plane_index;
+            });
+  r.rejected = std::move(rejected);
+  r.timings.validation_ms = MsSince(t0);
+  return r;
+}
+
+FrameResult Pipeline::ProcessFrame(const RgbdFrame& frame, const semantics::LabelMap& labels) {
+  // Stage 2 (semantic validator): class filtration + weighted RANSAC per segment.
+  SemanticResult semantic = ExtractSemantics(frame, labels);
+  // Stage 1 (geometric estimator): planes of the depth image.
+  GeometricResult geometric = DetectGeometry(frame);
+  // Stages 3-4: fusion, dangling removal, structural validation, floor tracking.
+  return Combine(frame, std::move(geometric), std::move(semantic));
+}
+
+}  // namespace strux::pipeline

@@ -1,0 +1,127 @@
+#pragma once
+/// \file pipeline.hpp
+/// The per-frame pipeline of the paper: geometric estimator (stage 1) and semantic validator
+/// (stage 2) on one frame, then geometric-semantic fusion (3) and post-processing (4).
+/// ProcessFrame runs it all on the calling thread; the runtime (runtime.hpp) calls the halves
+/// DetectGeometry / ExtractSemantics on two threads and Combine in order.
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include "strux/components/component.hpp"
+#include "strux/components/fusion.hpp"
+#include "strux/components/structural_validation.hpp"
+#include "strux/detection/plane_detector.hpp"
+#include "strux/geometry/frame.hpp"
+#include "strux/pipeline/keyframes.hpp"
+#include "strux/semantics/class_map.hpp"
+#include "strux/semantics/segmenter.hpp"
+#include "strux/semantics/semantic_planes.hpp"
+
+namespace strux::pipeline {
+
+/// All stage configurations of the pipeline (YAML keys = field names, nested).
+struct PipelineConfig {
+  detection::PlaneDetectorConfig detector;      ///< Stage 1: geometric estimator.
+  semantics::SemanticPlanesConfig semantic;     ///< Stage 2: semantic planes.
+  components::FusionConfig fusion;              ///< Stage 3: geometric-semantic fusion.
+  components::ValidationConfig validation;      ///< Stage 4: dangling removal + validation.
+  KeyframeConfig keyframes;                     ///< Which frames the runtime processes.
+
+  void Validate() const {
+    detector.Validate();
+    semantic.Validate();
+    fusion.Validate();
+    validation.Validate();
+    keyframes.Validate();
+  }
+  template <class Self, class V>
+  static void VisitFields(Self& self, V& v) {
+    v("detector", self.detector);
+    v("semantic", self.semantic);
+    v("fusion", self.fusion);
+    v("validation", self.validation);
+    v("keyframes", self.keyframes);
+  }
+};
+
+/// Wall-clock milliseconds spent in each stage of one frame.
+struct StageTimings {
+  double detect_ms = 0.0;      ///< Stage 1: plane detection.
+  double segment_ms = 0.0;     ///< Segmenter backend (network forward, or reading labels).
+  double semantic_ms = 0.0;    ///< Stage 2: class filtration + semantic RANSAC.
+  double fusion_ms = 0.0;      ///< Stage 3.
+  double validation_ms = 0.0;  ///< Stage 4 (incl. gravity estimation).
+  /// Everything except the segmenter backend: detect + semantic + fusion + validation.
+  double PipelineMs() const { return detect_ms + semantic_ms + fusion_ms + validation_ms; }
+};
+
+/// Output of stage 1 for one frame.
+struct GeometricResult {
+  detection::PlaneDetectionResult detection;  ///< Planes with inliers.
+  double detect_ms = 0.0;                     ///< Time spent.
+};
+
+/// Output of stage 2 for one frame.
+struct SemanticResult {
+  semantics::SemanticPlanesResult semantic;  ///< Labelled planes and the class image.
+  double segment_ms = 0.0;                   ///< Segmenter time (set by the caller).
+  double semantic_ms = 0.0;                  ///< Semantic plane extraction time.
+};
+
+/// Everything the pipeline found in one frame.
+struct FrameResult {
+  size_t frame_index = 0;                           ///< RgbdFrame::index.
+  double timestamp = 0.0;                           ///< RgbdFrame::timestamp, seconds.
+  std::optional<Eigen::Isometry3d> T_world_camera;  ///< Pose, when known.
+  int width = 0;                                    ///< Depth width (inlier indices refer to it).
+  int height = 0;                                   ///< Depth height.
+  std::vector<DetectedPlane> planes;                ///< Stage 1: geometric planes Pi.
+  std::vector<semantics::SemanticPlane> semantic_planes;  ///< Stage 2: Pi_Psi.
+  bool has_segmentation = false;                    ///< False for the `none` backend.
+  std::vector<components::Component> components;    ///< Walls and floors (Pi_kappa).
+  std::vector<components::RejectedPlane> rejected;  ///< Every other plane with its reason.
+  Eigen::Vector3d up_cam = -Eigen::Vector3d::UnitY();  ///< Up used, camera frame.
+  components::UpSource up_source = components::UpSource::kPrior;  ///< Where up came from.
+  std::optional<double> floor_height_m;             ///< Floor reference used (see validation).
+  StageTimings timings;                             ///< Per-stage wall-clock times.
+};
+
+/// The per-frame pipeline. Holds the stage objects and the sequence state (the lowest floor).
+/// DetectGeometry and ExtractSemantics touch disjoint state and may run concurrently on two
+/// threads; Combine must be called in frame order.
+class Pipeline {
+ public:
+  /// Validates `config` and `class_map` (std::invalid_argument). `gravity_world` is the unit
+  /// gravity direction in the world frame of the poses (for frames without a pose it is taken
+  /// as given in the camera frame); std::nullopt estimates gravity per frame from the planes.
+  Pipeline(const PipelineConfig& config, semantics::ClassMap class_map,
+           std::optional<Eigen::Vector3d> gravity_world = std::nullopt);
+
+  /// Stage 1 (geometric estimator) on `frame.depth`. Not thread-safe with itself.
+  GeometricResult DetectGeometry(const RgbdFrame& frame);
+  /// Stage 2b (semantic planes) on a label map of the frame (empty map: `none`). Thread-safe.
+  SemanticResult ExtractSemantics(const RgbdFrame& frame,
+                                  const semantics::LabelMap& labels) const;
+  /// Stages 3-4 on the two halves; updates the floor tracker. Call in frame order.
+  FrameResult Combine(const RgbdFrame& frame, GeometricResult geometric, SemanticResult semantic);
+  /// The whole pipeline on one frame, on this thread: ExtractSemantics, DetectGeometry, Combine.
+  FrameResult ProcessFrame(const RgbdFrame& frame, const semantics::LabelMap& labels);
+  /// Forgets the sequence state (floor tracker).
+  void Reset() { floor_tracker_.Reset(); }
+
+  const PipelineConfig& config() const { return config_; }
+  const semantics::ClassMap& class_map() const { return semantic_.class_map(); }
+
+ private:
+  PipelineConfig config_;
+  detection::PlaneDetector detector_;
+  semantics::SemanticPlaneExtractor semantic_;
+  components::StructuralValidator validator_;
+  components::FloorTracker floor_tracker_;
+  std::optional<Eigen::Vector3d> gravity_world_;
+};
+
+}  // namespace strux::pipeline

@@ -1,0 +1,140 @@
+#include "synth/sequence.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "io/errors.hpp"
+#include "synth/ground_truth_io.hpp"
+#include "synth/random.hpp"
+#include "synth/scene_io.hpp"
+
+namespace strux::synth {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+void WritePng(const std::string& path, const cv::Mat& m) {
+  static const std::vector<int> kParams{cv::IMWRITE_PNG_COMPRESSION, 1};
+  if (!cv::imwrite(path, m, kParams)) throw io::InputError(path, "cannot write image");
+}
+
+std::string Stamp(double t) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.6f", t);
+  return buf;
+}
+
+std::string PoseLine(double t, const Eigen::Isometry3d& T) {
+  const Eigen::Quaterniond q(T.linear());
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", t,
+                T.translation().x(), T.translation().y(), T.translation().z(), q.x(), q.y(), q.z(),
+                q.w());
+  return buf;
+}
+
+class TextFile {
+ public:
+  explicit TextFile(const std::string& path) : path_(path), f_(path) {
+    if (!f_) throw io::InputError(path, "cannot write");
+  }
+  TextFile& operator<<(const std::string& s) {
+    f_ << s;
+    if (!f_) throw io::InputError(path_, "write failed");
+    return *this;
+  }
+
+ private:
+  std::string path_;
+  std::ofstream f_;
+};
+
+}  // namespace
+
+SynthSummary WriteSynthSequence(const SceneDescription& desc, const SynthConfig& config,
+                                const std::string& out_dir, const SynthProgress& progress) {
+  const auto t_start = std::chrono::steady_clock::now();
+  config.Validate();
+  const SceneModel scene = BuildScene(desc);
+  const Trajectory traj = GenerateTrajectory(scene, config.trajectory, config.seed);
+  const auto odo = SimulateOdometry(traj.T_world_camera, config.odometry, config.seed);
+  const Renderer renderer(scene, config.render);
+  const SegNoiseParams seg = SegNoiseParamsFor(config.seg_noise);
+
+  std::error_code ec;
+  std::vector<std::string> subdirs{"rgb", "depth", "label", "instance"};
+  if (config.write_seg) {
+    subdirs.push_back("label_pred");
+    subdirs.push_back("confidence");
+  }
+  for (const auto& d : subdirs) {
+    fs::create_directories(fs::path(out_dir) / d, ec);
+    if (ec) throw io::InputError(out_dir + "/" + d, "cannot create folder: " + ec.message());
+  }
+  WriteGroundTruthScene(scene.ground_truth, out_dir + "/scene.json");
+  TextFile(out_dir + "/scene.yaml") << DumpSceneDescription(desc);
+  TextFile(out_dir + "/gravity.txt") << "0 0 -1\n";
+  {
+    const auto& r = config.render;
+    char buf[256];
+    std::snprintf(buf, sizeof(buf), "%.6f %.6f %.6f %.6f %d %d\n", r.fx, r.fy, r.cx, r.cy, r.width,
+                  r.height);
+    TextFile(out_dir + "/intrinsics.txt") << "# fx fy cx cy width height (pixels)\n" << buf;
+  }
+  TextFile rgb_txt(out_dir + "/rgb.txt"), depth_txt(out_dir + "/depth.txt"),
+      assoc_txt(out_dir + "/associations.txt"), gt_txt(out_dir + "/groundtruth.txt"),
+      odo_txt(out_dir + "/odometry.txt");
+  const std::string head = "# strux synth: " + desc.name + " seed " + std::to_string(config.seed) + "\n";
+  rgb_txt << "# color images\n" << head << "# timestamp filename\n";
+  depth_txt << "# depth maps (scale 5000 = 1 m)\n" << head << "# timestamp filename\n";
+  gt_txt << "# ground truth trajectory (camera to world)\n" << head << "# timestamp tx ty tz qx qy qz qw\n";
+  odo_txt << "# simulated drifting odometry (camera to world)\n" << head << "# timestamp tx ty tz qx qy qz qw\n";
+
+  std::vector<double> render_ms;
+  const size_t n = traj.T_world_camera.size();
+  const int W = config.render.width, H = config.render.height;
+  for (size_t i = 0; i < n; ++i) {
+    const double t = traj.timestamps_s[i];
+    const uint64_t frame_seed = Hash64(config.seed, i);
+    const auto r0 = std::chrono::steady_clock::now();
+    RenderedFrame f = renderer.Render(traj.T_world_camera[i], frame_seed);
+    render_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - r0).count());
+    const std::string name = Stamp(t) + ".png";
+    cv::Mat rgb(H, W, CV_8UC3, f.color.data.data()), bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    WritePng(out_dir + "/rgb/" + name, bgr);
+    WritePng(out_dir + "/depth/" + name, cv::Mat(H, W, CV_16UC1, f.depth.raw.data.data()));
+    WritePng(out_dir + "/label/" + name, cv::Mat(H, W, CV_8UC1, f.label.data.data()));
+    WritePng(out_dir + "/instance/" + name, cv::Mat(H, W, CV_16UC1, f.instance.data.data()));
+    if (config.write_seg) {
+      SegPrediction p = SimulateSegmentation(scene.ground_truth, f.color_instance, seg,
+                                             Hash64(frame_seed, 0x5E6ull), t);
+      WritePng(out_dir + "/label_pred/" + name, cv::Mat(H, W, CV_8UC1, p.label.data.data()));
+      WritePng(out_dir + "/confidence/" + name, cv::Mat(H, W, CV_8UC1, p.confidence.data.data()));
+    }
+    rgb_txt << Stamp(t) + " rgb/" + name + "\n";
+    depth_txt << Stamp(t) + " depth/" + name + "\n";
+    assoc_txt << Stamp(t) + " rgb/" + name + " " + Stamp(t) + " depth/" + name + "\n";
+    gt_txt << PoseLine(t, traj.T_world_camera[i]);
+    odo_txt << PoseLine(t, odo[i]);
+    if (progress) progress(i + 1, n);
+  }
+  SynthSummary s;
+  s.dir = out_dir;
+  s.frames = n;
+  std::vector<double> sorted = render_ms;
+  std::sort(sorted.begin(), sorted.end());
+  s.median_render_ms = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
+  s.scene = scene.ground_truth;
+  s.trajectory = traj;
+  s.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return s;
+}
+
+}  // namespace strux::synth

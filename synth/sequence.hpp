@@ -1,0 +1,65 @@
+#pragma once
+/// \file sequence.hpp
+/// Renders a whole synthetic sequence and writes it in the TUM RGB-D layout with full ground
+/// truth (docs/formats.md, "strux synth output"). Target strux::synth_io.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "synth/ground_truth.hpp"
+#include "synth/renderer.hpp"
+#include "synth/scene.hpp"
+#include "synth/seg_noise.hpp"
+#include "synth/trajectory.hpp"
+
+namespace strux::synth {
+
+/// Everything `strux synth` needs besides the scene.
+struct SynthConfig {
+  uint64_t seed = 1;              ///< Seed of trajectory, noise and segmentation errors.
+  RenderConfig render;            ///< Camera and depth noise.
+  TrajectoryConfig trajectory;    ///< Camera path (frames, speed, clearance).
+  OdometryConfig odometry;        ///< Drift of odometry.txt.
+  SegNoiseLevel seg_noise = SegNoiseLevel::kMedium;  ///< Level of label_pred/ errors.
+  bool write_seg = true;          ///< Write label_pred/ and confidence/.
+
+  /// Validates the nested configs (throws std::invalid_argument).
+  void Validate() const {
+    render.Validate();
+    trajectory.Validate();
+    odometry.Validate();
+  }
+  template <class Self, class V>
+  static void VisitFields(Self& self, V& v) {
+    v("seed", self.seed);
+    v("render", self.render);
+    v("trajectory", self.trajectory);
+    v("odometry", self.odometry);
+    v("seg_noise", self.seg_noise);
+    v("write_seg", self.write_seg);
+  }
+};
+
+/// What was written.
+struct SynthSummary {
+  std::string dir;                  ///< Output folder.
+  size_t frames = 0;                ///< Frames written.
+  double median_render_ms = 0.0;    ///< Median ray-casting time per frame (one thread), ms.
+  double total_s = 0.0;             ///< Wall time of the whole run, seconds.
+  GroundTruthScene scene;           ///< The ground truth written to scene.json.
+  Trajectory trajectory;            ///< Ground-truth poses.
+};
+
+/// Called after each frame with (frames done, total).
+using SynthProgress = std::function<void(size_t, size_t)>;
+
+/// Builds `desc`, plans the trajectory, renders every frame and writes the sequence to
+/// `out_dir` (created if needed; existing files are overwritten). Throws std::invalid_argument
+/// for a bad scene/config, std::runtime_error when no trajectory fits, io::InputError when a file
+/// cannot be written.
+SynthSummary WriteSynthSequence(const SceneDescription& desc, const SynthConfig& config,
+                                const std::string& out_dir, const SynthProgress& progress = {});
+
+}  // namespace strux::synth

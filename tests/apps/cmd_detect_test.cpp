@@ -1,0 +1,240 @@
+// `strux detect` as a process on a fixture TUM sequence of an analytic box room.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "io/image_io.hpp"
+#include "io/trajectory.hpp"
+#include "tests/common/analytic_scene.hpp"
+#include "tests/io/fixtures.hpp"
+
+namespace strux {
+namespace {
+
+namespace fs = std::filesystem;
+using strux::testing::Stamp;
+using strux::testing::TempDir;
+using strux::testing::WriteText;
+
+constexpr int kFrames = 6;
+const PinholeCamera kCam{260.0, 260.0, 159.5, 119.5, 320, 240};
+const char* kIntrinsics = "260,260,159.5,119.5";
+
+/// Writes a TUM sequence of a 5 x 4 x 2.7 m box room seen from a camera turning on the spot,
+/// with ground truth. Returns the folder.
+std::string WriteRoomSequence(const TempDir& tmp) {
+  const std::string dir = tmp.Sub("room");
+  const auto scene = strux::testing::BoxRoom();
+  std::string depth_txt, rgb_txt;
+  std::vector<io::StampedPose> gt;
+  for (int i = 0; i < kFrames; ++i) {
+    const double t = 1.0 + i / 30.0;
+    const double yaw = 0.3 * i;
+    const Eigen::Vector3d eye(2.5, 2.0, 1.4);
+    const Eigen::Vector3d target = eye + Eigen::Vector3d(std::cos(yaw), std::sin(yaw), -0.4);
+    const Eigen::Isometry3d T = strux::testing::LookAt(eye, target);
+    const auto r = strux::testing::Render(scene, kCam, T, true, 10 + i);
+    const std::string name = Stamp(t) + ".png";
+    fs::create_directories(dir + "/depth");
+    io::WriteDepthPng(dir + "/depth/" + name, r.depth);
+    strux::testing::WriteImage(dir + "/rgb/" + name,
+                               strux::testing::ColorMat(90, 90, 90, kCam.width, kCam.height));
+    depth_txt += Stamp(t) + " depth/" + name + "\n";
+    rgb_txt += Stamp(t) + " rgb/" + name + "\n";
+    io::StampedPose p;
+    p.timestamp = t;
+    p.t_world_camera = T.translation();
+    p.q_world_camera = Eigen::Quaterniond(T.linear());
+    gt.push_back(p);
+  }
+  WriteText(dir + "/depth.txt", depth_txt);
+  WriteText(dir + "/rgb.txt", rgb_txt);
+  io::WriteTumTrajectory(dir + "/groundtruth.txt", gt);
+  return dir;
+}
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Runs `strux ARGS` with stdout/stderr captured to files (so stderr is not a terminal).
+RunResult RunStrux(const TempDir& tmp, const std::string& args) {
+  const std::string out = tmp.str() + "/stdout.txt", err = tmp.str() + "/stderr.txt";
+  const std::string cmd = std::string("'") + STRUX_BINARY_DIR + "/bin/strux' " + args + " >'" +
+                          out + "' 2>'" + err + "' </dev/null";
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = Slurp(out);
+  r.err = Slurp(err);
+  return r;
+}
+
+std::vector<nlohmann::json> ReadJsonl(const std::string& path) {
+  std::vector<nlohmann::json> lines;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(nlohmann::json::parse(line));
+  return lines;
+}
+
+std::vector<size_t> FrameIndices(const std::vector<nlohmann::json>& lines) {
+  std::vector<size_t> idx;
+  for (const auto& j : lines) idx.push_back(j["frame"].get<size_t>());
+  return idx;
+}
+
+class DetectCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(fs::exists(std::string(STRUX_BINARY_DIR) + "/bin/strux"));
+    seq_ = WriteRoomSequence(tmp_);
+    out_ = tmp_.str() + "/out";
+  }
+  std::string Base() const {
+    return "detect --dataset tum:" + seq_ + " --intrinsics " + kIntrinsics + " --out " + out_;
+  }
+  TempDir tmp_{"apps"};
+  std::string seq_;
+  std::string out_;
+};
+
+TEST_F(DetectCommand, WritesOneRecordPerFrameWithWorldPlanes) {
+  const RunResult r = RunStrux(tmp_, Base());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");  // stderr is not a terminal: no progress output
+  EXPECT_NE(r.out.find("6 frames processed, 0 skipped"), std::string::npos) << r.out;
+  ASSERT_TRUE(fs::exists(out_ + "/planes.jsonl"));
+  EXPECT_FALSE(fs::exists(out_ + "/planes.jsonl.partial"));
+  const auto lines = ReadJsonl(out_ + "/planes.jsonl");
+  ASSERT_EQ(lines.size(), static_cast<size_t>(kFrames));
+  EXPECT_EQ(FrameIndices(lines), (std::vector<size_t>{0, 1, 2, 3, 4, 5}));
+  for (const auto& j : lines) {
+    EXPECT_GE(j["time_ms"].get<double>(), 0.0);
+    ASSERT_FALSE(j["planes"].empty()) << j.dump();
+    // The room's walls and floor: every plane is axis-aligned in the world, and a floor
+    // (normal +z, d_world = 0) is seen in every frame since the camera looks down.
+    bool floor = false;
+    for (const auto& p : j["planes"]) {
+      ASSERT_TRUE(p.contains("normal_world"));
+      const double nz = p["normal_world"][2].get<double>();
+      if (nz > 0.99 && std::abs(p["d_world"].get<double>()) < 0.05) floor = true;
+      EXPECT_GT(p["d"].get<double>(), 0.0);
+      EXPECT_GT(p["inliers"].get<int>(), 0);
+    }
+    EXPECT_TRUE(floor) << j.dump();
+  }
+  // The effective config is saved and accepted again by --config.
+  ASSERT_TRUE(fs::exists(out_ + "/detect_config.yaml"));
+  const RunResult again =
+      RunStrux(tmp_, Base() + " --quiet --config " + out_ + "/detect_config.yaml");
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.out, "");  // --quiet: no summary
+  EXPECT_EQ(ReadJsonl(out_ + "/planes.jsonl").size(), static_cast<size_t>(kFrames));
+}
+
+TEST_F(DetectCommand, FramesAndStrideSelectSequenceIndices) {
+  RunResult r = RunStrux(tmp_, Base() + " --frames 1:5 --stride 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(FrameIndices(ReadJsonl(out_ + "/planes.jsonl")), (std::vector<size_t>{1, 3}));
+  r = RunStrux(tmp_, Base() + " --frames 4:");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(FrameIndices(ReadJsonl(out_ + "/planes.jsonl")), (std::vector<size_t>{4, 5}));
+  r = RunStrux(tmp_, Base() + " --frames 3:100 --stride 2 --method ransac");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(FrameIndices(ReadJsonl(out_ + "/planes.jsonl")), (std::vector<size_t>{3, 5}));
+  r = RunStrux(tmp_, Base() + " --frames 6:");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("selects no frame"), std::string::npos) << r.err;
+  r = RunStrux(tmp_, Base() + " --frames 2");
+  EXPECT_NE(r.exit_code, 0);
+  r = RunStrux(tmp_, Base() + " --stride 0");
+  EXPECT_NE(r.exit_code, 0);
+}
+
+TEST_F(DetectCommand, BadFrameIsWarnedAndSkipped) {
+  const std::string bad = seq_ + "/depth/" + Stamp(1.0 + 2 / 30.0) + ".png";
+  WriteText(bad, "corrupt");
+  const RunResult r = RunStrux(tmp_, Base());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(bad), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cannot decode"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("5 frames processed, 1 skipped"), std::string::npos) << r.out;
+  EXPECT_EQ(FrameIndices(ReadJsonl(out_ + "/planes.jsonl")),
+            (std::vector<size_t>{0, 1, 3, 4, 5}));
+}
+
+TEST_F(DetectCommand, WrongDepthScaleIsReportedPerFrame) {
+  const RunResult r = RunStrux(tmp_, Base() + " --depth-scale 100");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("depth scale looks wrong"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("pass --depth-scale"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out_ + "/planes.jsonl"));
+}
+
+TEST_F(DetectCommand, EveryFrameBadFailsAndLeavesNoOutput) {
+  fs::remove_all(seq_ + "/depth");
+  const RunResult r = RunStrux(tmp_, Base());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("no frame"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("file not found"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out_ + "/planes.jsonl"));
+  EXPECT_FALSE(fs::exists(out_ + "/planes.jsonl.partial"));
+}
+
+TEST_F(DetectCommand, BadDatasetFailsWithMessage) {
+  const std::string missing = tmp_.str() + "/nope";
+  RunResult r = RunStrux(tmp_, "detect --dataset tum:" + missing + " --out " + out_);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find(missing + ": no such folder"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out_ + "/planes.jsonl"));
+  fs::remove(seq_ + "/depth.txt");
+  r = RunStrux(tmp_, Base());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("depth.txt"), std::string::npos) << r.err;
+  r = RunStrux(tmp_, "detect --dataset kinect:" + seq_ + " --out " + out_);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("unknown dataset kind"), std::string::npos) << r.err;
+}
+
+TEST_F(DetectCommand, ConfigFileErrorsAndDetectorSection) {
+  const std::string cfg = tmp_.str() + "/pipeline.yaml";
+  WriteText(cfg, "detector:\n  method: ransac\n  preprocess: {stride_px: 5}\n");
+  RunResult r = RunStrux(tmp_, Base() + " --config " + cfg);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string saved = Slurp(out_ + "/detect_config.yaml");
+  EXPECT_NE(saved.find("method: ransac"), std::string::npos) << saved;
+  EXPECT_NE(saved.find("stride_px: 5"), std::string::npos) << saved;
+  // --method overrides the file.
+  r = RunStrux(tmp_, Base() + " --config " + cfg + " --method organized");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(Slurp(out_ + "/detect_config.yaml").find("method: organized"), std::string::npos);
+  WriteText(cfg, "detector:\n  preprocess: {stride: 3}\n");
+  r = RunStrux(tmp_, Base() + " --config " + cfg);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find(cfg + ": key 'detector.preprocess.stride': unknown key"),
+            std::string::npos)
+      << r.err;
+  r = RunStrux(tmp_, Base() + " --intrinsics 1,2,3");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("fx,fy,cx,cy"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace strux

@@ -1,0 +1,279 @@
+#include <gtest/gtest.h>
+
+#include "strux/components/fusion.hpp"
+#include "strux/components/structural_validation.hpp"
+#include "strux/semantics/semantic_planes.hpp"
+#include "tests/semantics/labelled_scene.hpp"
+
+namespace strux::components {
+namespace {
+
+using semantics::ClassMap;
+using testing::LabelledFrame;
+
+struct FusedKitchen {
+  LabelledFrame lf;
+  std::vector<DetectedPlane> planes;
+  semantics::SemanticPlanesResult semantic;
+  FusionResult fused;
+};
+
+FusedKitchen FuseKitchen(const Eigen::Isometry3d& pose) {
+  FusedKitchen k;
+  const auto cam = PinholeCamera{}.Scaled(320, 240);
+  k.lf = testing::RenderLabelled(testing::KitchenScene(), cam, pose, 0, 0.03);
+  k.planes = testing::PlanesFromRects(k.lf, 300);
+  semantics::SemanticPlaneExtractor ex({}, ClassMap::Preset("nyu40"));
+  k.semantic = ex.Extract(k.lf.labels, k.lf.frame.depth, cam);
+  FusionConfig fc;
+  fc.Validate();
+  k.fused = Fuse(k.planes, k.semantic, cam.width, cam.height, fc);
+  return k;
+}
+
+int LabelOfRect(const FusedKitchen& k, const DetectedPlane& p) {
+  return testing::KitchenScene().rects[static_cast<size_t>(testing::RectOf(k.lf, p))].label;
+}
+
+/// Fusion keeps the wall the labels call wall, and rejects the table top and the cupboard front
+/// that the labels call furniture.
+TEST(Fuse, KeepsLabelledWallRejectsFurniture) {
+  const auto k = FuseKitchen(testing::KitchenPose());
+  int walls_kept = 0, floors_kept = 0, table_seen = 0, cupboard_seen = 0;
+  for (const auto& c : k.fused.validated) {
+    const int label = LabelOfRect(k, k.planes[static_cast<size_t>(c.plane_index)]);
+    EXPECT_TRUE(label == testing::kNyuWall || label == testing::kNyuFloor ||
+                label == testing::kNyuCeiling)
+        << "validated a plane of class " << label;
+    if (label == testing::kNyuWall) {
+      EXPECT_EQ(c.label, SemanticClass::kWall);
+      ++walls_kept;
+    }
+    if (label == testing::kNyuFloor) {
+      EXPECT_EQ(c.label, SemanticClass::kFloor);
+      ++floors_kept;
+    }
+  }
+  for (const auto& r : k.fused.rejected) {
+    const auto& p = k.planes[static_cast<size_t>(r.plane_index)];
+    const int label = LabelOfRect(k, p);
+    if (label == testing::kNyuTable && std::abs(p.plane_cam.normal.dot(-Eigen::Vector3d::UnitY())) > 0.5)
+      ++table_seen;  // the table top (horizontal)
+    if (label == testing::kNyuCabinet) ++cupboard_seen;
+    if (label == testing::kNyuTable || label == testing::kNyuCabinet) {
+      EXPECT_EQ(r.reason, RejectReason::kNotBuildingClass);
+      EXPECT_EQ(r.label, SemanticClass::kOther);
+    }
+  }
+  EXPECT_GE(walls_kept, 1);
+  EXPECT_EQ(floors_kept, 1);
+  EXPECT_EQ(table_seen, 1) << "the table top must be among the rejected planes";
+  EXPECT_GE(cupboard_seen, 1) << "the cupboard front must be among the rejected planes";
+}
+
+/// A wall whose geometry disagrees with every semantic plane (shifted 0.5 m) is not validated.
+TEST(Fuse, GeometryDisagreementIsNotAMatch) {
+  auto k = FuseKitchen(testing::KitchenPose());
+  ASSERT_FALSE(k.fused.validated.empty());
+  const int idx = k.fused.validated[0].plane_index;
+  auto planes = k.planes;
+  planes[static_cast<size_t>(idx)].plane_cam.d += 0.5;
+  const auto fused = Fuse(planes, k.semantic, k.lf.frame.camera.width, k.lf.frame.camera.height,
+                          FusionConfig{});
+  for (const auto& c : fused.validated) EXPECT_NE(c.plane_index, idx);
+  bool found = false;
+  for (const auto& r : fused.rejected) found |= r.plane_index == idx;
+  EXPECT_TRUE(found);
+}
+
+TEST(Fuse, AssignmentIsOneToOne) {
+  const auto k = FuseKitchen(testing::KitchenPose());
+  std::vector<int> used;
+  for (const auto& m : k.fused.matches) {
+    for (const int u : used) EXPECT_NE(u, m.semantic_index);
+    used.push_back(m.semantic_index);
+    EXPECT_GE(m.score, FusionConfig{}.min_score);
+    EXPECT_LE(m.score, 1.0);
+  }
+  EXPECT_EQ(k.fused.matches.size(), k.fused.validated.size());
+}
+
+TEST(FusionConfig, RejectsBadValues) {
+  FusionConfig c;
+  c.min_overlap = 2.0;
+  EXPECT_THROW(c.Validate(), std::invalid_argument);
+  c = {};
+  c.max_angle_deg = 0.0;
+  EXPECT_THROW(c.Validate(), std::invalid_argument);
+}
+
+TEST(RejectReason, NamesRoundTrip) {
+  for (const auto& [value, name] : EnumNames<RejectReason>::kTable) {
+    EXPECT_EQ(ToString(value), name);
+    EXPECT_EQ(FromString<RejectReason>(name), value);
+  }
+  for (const auto& [value, name] : EnumNames<UpSource>::kTable)
+    EXPECT_EQ(FromString<UpSource>(name), value);
+  EXPECT_THROW(FromString<RejectReason>("tilted"), std::invalid_argument);
+}
+
+// --- Structural validation on hand-built planes (camera frame, y down, camera 1.5 m high) ---
+
+DetectedPlane MakePlane(const Eigen::Vector3d& normal, double d, int inliers = 1000) {
+  DetectedPlane p;
+  p.plane_cam = Plane{normal.normalized(), d}.OrientedToward(Eigen::Vector3d::Zero());
+  p.centroid_cam = -p.plane_cam.d * p.plane_cam.normal + Eigen::Vector3d(0, 0, 2);
+  p.inlier_pixels.assign(static_cast<size_t>(inliers), 0);
+  return p;
+}
+
+Eigen::Vector3d Tilted(double deg) {  // up (-y) tilted about x by `deg`
+  const double r = deg * M_PI / 180.0;
+  return {0.0, -std::cos(r), std::sin(r)};
+}
+
+ValidationContext UprightContext() {
+  ValidationContext ctx;
+  ctx.up_cam = -Eigen::Vector3d::UnitY();
+  return ctx;
+}
+
+TEST(StructuralValidator, RejectsTiltedFloorKeepsLevelFloorAndWall) {
+  const std::vector<DetectedPlane> planes = {MakePlane(Tilted(0), 1.5), MakePlane(Tilted(20), 1.4),
+                                             MakePlane({0, 0, -1}, 3.0)};
+  const std::vector<Candidate> cands = {{0, SemanticClass::kFloor, 0, 0.9},
+                                        {1, SemanticClass::kFloor, 1, 0.9},
+                                        {2, SemanticClass::kWall, 2, 0.9}};
+  const StructuralValidator v(ValidationConfig{});
+  const auto res = v.Validate(planes, cands, UprightContext());
+  ASSERT_EQ(res.components.size(), 2u);
+  EXPECT_EQ(res.components[0].plane_index, 0);
+  EXPECT_EQ(res.components[1].plane_index, 2);
+  ASSERT_EQ(res.rejected.size(), 1u);
+  EXPECT_EQ(res.rejected[0].plane_index, 1);
+  EXPECT_EQ(res.rejected[0].reason, RejectReason::kFloorNotHorizontal);
+}
+
+TEST(StructuralValidator, RejectsTableHeightFloor) {
+  // Floor 1.5 m below the camera, "floor" 0.75 m below (a table top).
+  const std::vector<DetectedPlane> planes = {MakePlane(Tilted(0), 1.5), MakePlane(Tilted(1), 0.75)};
+  const std::vector<Candidate> cands = {{0, SemanticClass::kFloor, 0, 0.9},
+                                        {1, SemanticClass::kFloor, 1, 0.9}};
+  const StructuralValidator v(ValidationConfig{});
+  const auto res = v.Validate(planes, cands, UprightContext());
+  ASSERT_EQ(res.components.size(), 1u);
+  EXPECT_EQ(res.components[0].plane_index, 0);
+  ASSERT_EQ(res.rejected.size(), 1u);
+  EXPECT_EQ(res.rejected[0].reason, RejectReason::kAboveFloor);
+  ASSERT_TRUE(res.floor_height_m.has_value());
+  EXPECT_NEAR(*res.floor_height_m, -1.5, 1e-9);
+}
+
+TEST(StructuralValidator, TableAloneIsRejectedOnceTheTrackerKnowsTheFloor) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  // World z up; camera y down = world -z: rotate camera so that camera -y is world +z.
+  T.linear() << 1, 0, 0, 0, 0, 1, 0, -1, 0;
+  T.translation() = Eigen::Vector3d(0, 0, 1.5);
+  ValidationContext ctx = UprightContext();
+  ctx.T_world_camera = T;
+  ctx.up_world = Eigen::Vector3d::UnitZ();
+  const StructuralValidator v(ValidationConfig{});
+  FloorTracker tracker;
+  const std::vector<DetectedPlane> floor_frame = {MakePlane(Tilted(0), 1.5)};
+  const auto r1 = v.Validate(floor_frame, {{0, SemanticClass::kFloor, 0, 1.0}}, ctx);
+  ASSERT_EQ(r1.components.size(), 1u);
+  ASSERT_TRUE(r1.components[0].plane_world.has_value());
+  EXPECT_NEAR(r1.components[0].plane_world->normal.z(), 1.0, 1e-9);
+  tracker.Update(r1.floor_heights_m);
+  ASSERT_TRUE(tracker.lowest().has_value());
+  EXPECT_NEAR(*tracker.lowest(), 0.0, 1e-9);
+  ctx.lowest_floor_height_m = tracker.lowest();
+  const std::vector<DetectedPlane> table_frame = {MakePlane(Tilted(0), 0.75)};
+  const auto r2 = v.Validate(table_frame, {{0, SemanticClass::kFloor, 0, 1.0}}, ctx);
+  EXPECT_TRUE(r2.components.empty());
+  ASSERT_EQ(r2.rejected.size(), 1u);
+  EXPECT_EQ(r2.rejected[0].reason, RejectReason::kAboveFloor);
+}
+
+TEST(StructuralValidator, KnownCameraHeightRejectsTableWithoutAFloor) {
+  ValidationConfig c;
+  c.camera_height_m = 1.5;
+  const StructuralValidator v(c);
+  const auto res = v.Validate({MakePlane(Tilted(0), 0.75)}, {{0, SemanticClass::kFloor, 0, 1.0}},
+                              UprightContext());
+  EXPECT_TRUE(res.components.empty());
+  ASSERT_EQ(res.rejected.size(), 1u);
+  EXPECT_EQ(res.rejected[0].reason, RejectReason::kAboveFloor);
+}
+
+TEST(StructuralValidator, WallChecksAndDanglingRemoval) {
+  const std::vector<DetectedPlane> planes = {
+      MakePlane(Tilted(0), 1.5),                   // floor
+      MakePlane({0, -0.5, -1}, 3.0),               // "wall" tilted ~27 deg
+      MakePlane({1, 0, -1}, 2.0),                  // vertical wall
+      MakePlane(-Tilted(0), 1.2),                  // ceiling
+      MakePlane({0, 0, -1}, 2.5)};                 // furniture
+  const std::vector<Candidate> cands = {
+      {0, SemanticClass::kFloor, 0, 1.0}, {1, SemanticClass::kWall, 1, 1.0},
+      {2, SemanticClass::kWall, 2, 1.0}, {3, SemanticClass::kCeiling, 3, 1.0},
+      {4, SemanticClass::kOther, -1, 1.0}};
+  const StructuralValidator v(ValidationConfig{});
+  const auto res = v.Validate(planes, cands, UprightContext());
+  ASSERT_EQ(res.components.size(), 2u);
+  EXPECT_EQ(res.components[0].plane_index, 0);
+  EXPECT_EQ(res.components[1].plane_index, 2);
+  ASSERT_EQ(res.rejected.size(), 3u);
+  EXPECT_EQ(res.rejected[0].reason, RejectReason::kWallNotVertical);
+  EXPECT_EQ(res.rejected[1].reason, RejectReason::kNotBuildingClass);
+  EXPECT_EQ(res.rejected[2].reason, RejectReason::kNotBuildingClass);
+}
+
+TEST(StructuralValidator, FloorFacingDownOrAboveCameraIsRejected) {
+  const StructuralValidator v(ValidationConfig{});
+  const auto res = v.Validate({MakePlane(-Tilted(0), 1.0)}, {{0, SemanticClass::kFloor, 0, 1.0}},
+                              UprightContext());
+  ASSERT_EQ(res.rejected.size(), 1u);
+  EXPECT_EQ(res.rejected[0].reason, RejectReason::kFloorNotBelowCamera);
+}
+
+TEST(GeometryLabels, HorizontalIsFloorVerticalIsWallObliqueIsRejected) {
+  const std::vector<DetectedPlane> planes = {MakePlane(Tilted(3), 1.5), MakePlane({1, 0, -1}, 2.0),
+                                             MakePlane(Tilted(45), 1.0)};
+  const auto g = LabelFromGeometry(planes, -Eigen::Vector3d::UnitY(), 30.0);
+  ASSERT_EQ(g.candidates.size(), 2u);
+  EXPECT_EQ(g.candidates[0].label, SemanticClass::kFloor);
+  EXPECT_EQ(g.candidates[1].label, SemanticClass::kWall);
+  ASSERT_EQ(g.rejected.size(), 1u);
+  EXPECT_EQ(g.rejected[0].reason, RejectReason::kOblique);
+}
+
+TEST(EstimateUp, FromFloorOrFromTwoWalls) {
+  const ValidationConfig c;
+  const Eigen::Vector3d up = Tilted(12);
+  const auto from_floor =
+      EstimateUp({MakePlane(up, 1.5)}, {{0, SemanticClass::kFloor, 0, 1.0}}, c);
+  EXPECT_EQ(from_floor.source, UpSource::kFloor);
+  EXPECT_LT(std::acos(std::min(1.0, from_floor.up_cam.dot(up))), 1e-6);
+  // Two walls, both perpendicular to `up`.
+  const Eigen::Vector3d w1 = up.cross(Eigen::Vector3d::UnitX()).normalized();
+  const Eigen::Vector3d w2 = (Eigen::Vector3d::UnitX() + 0.3 * w1).normalized();
+  const auto from_walls = EstimateUp({MakePlane(w1, 2.0), MakePlane(w2, 3.0)},
+                                     {{0, SemanticClass::kWall, 0, 1.0},
+                                      {1, SemanticClass::kWall, 1, 1.0}},
+                                     c);
+  EXPECT_EQ(from_walls.source, UpSource::kWalls);
+  EXPECT_GT(from_walls.up_cam.dot(up), std::cos(0.5 * M_PI / 180.0));
+}
+
+TEST(ValidationConfig, RejectsBadValues) {
+  ValidationConfig c;
+  c.floor_tol_deg = 95.0;
+  EXPECT_THROW(c.Validate(), std::invalid_argument);
+  c = {};
+  c.step_height_m = 0.0;
+  EXPECT_THROW(c.Validate(), std::invalid_argument);
+  EXPECT_THROW(StructuralValidator{c}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace strux::components

@@ -1,0 +1,3 @@
+if(TARGET strux::onnx)
+  strux_add_test(NAME onnx_tests SOURCES onnx_test.cpp LIBS strux::onnx strux::labels)
+endif()

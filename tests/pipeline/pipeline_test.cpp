@@ -1,0 +1,250 @@
+#include <gtest/gtest.h>
+
+#include <deque>
+
+#include "strux/pipeline/keyframes.hpp"
+#include "strux/pipeline/pipeline.hpp"
+#include "strux/pipeline/runtime.hpp"
+#include "tests/semantics/labelled_scene.hpp"
+
+namespace strux::pipeline {
+namespace {
+
+using semantics::ClassMap;
+using semantics::SemanticClass;
+
+PinholeCamera Cam() { return PinholeCamera{}.Scaled(320, 240); }
+
+/// Frames of the analytic kitchen along a short pan; labels rendered with 3% label noise.
+std::vector<testing::LabelledFrame> KitchenSequence(int n) {
+  std::vector<testing::LabelledFrame> seq;
+  for (int i = 0; i < n; ++i) {
+    seq.push_back(testing::RenderLabelled(testing::KitchenScene(), Cam(),
+                                          testing::KitchenPose(0.15 * i, 0.8 + 0.05 * i),
+                                          static_cast<size_t>(i), 0.03));
+  }
+  return seq;
+}
+
+/// A segmenter that looks its label map up by frame index (stands in for a network).
+class TableSegmenter : public semantics::Segmenter {
+ public:
+  explicit TableSegmenter(const std::vector<testing::LabelledFrame>& seq) : seq_(seq) {}
+  semantics::LabelMap Segment(const RgbdFrame& frame) override {
+    return seq_.at(frame.index).labels;
+  }
+  std::string Name() const override { return "table"; }
+
+ private:
+  const std::vector<testing::LabelledFrame>& seq_;
+};
+
+class VectorSource : public FrameSource {
+ public:
+  explicit VectorSource(const std::vector<testing::LabelledFrame>& seq) : seq_(seq) {}
+  std::optional<RgbdFrame> Next() override {
+    if (next_ >= seq_.size()) return std::nullopt;
+    return seq_[next_++].frame;
+  }
+
+ private:
+  const std::vector<testing::LabelledFrame>& seq_;
+  size_t next_ = 0;
+};
+
+class CollectSink : public ResultSink {
+ public:
+  void OnResult(const RgbdFrame&, const FrameResult& r) override { results.push_back(r); }
+  std::vector<FrameResult> results;
+};
+
+/// Everything but the timings must be equal.
+void ExpectSameResult(const FrameResult& a, const FrameResult& b) {
+  ASSERT_EQ(a.frame_index, b.frame_index);
+  ASSERT_EQ(a.planes.size(), b.planes.size());
+  for (size_t i = 0; i < a.planes.size(); ++i) {
+    EXPECT_EQ(a.planes[i].plane_cam.normal, b.planes[i].plane_cam.normal);
+    EXPECT_EQ(a.planes[i].plane_cam.d, b.planes[i].plane_cam.d);
+    EXPECT_EQ(a.planes[i].inlier_pixels, b.planes[i].inlier_pixels);
+  }
+  ASSERT_EQ(a.semantic_planes.size(), b.semantic_planes.size());
+  for (size_t i = 0; i < a.semantic_planes.size(); ++i) {
+    EXPECT_EQ(a.semantic_planes[i].plane_cam.normal, b.semantic_planes[i].plane_cam.normal);
+    EXPECT_EQ(a.semantic_planes[i].label, b.semantic_planes[i].label);
+  }
+  ASSERT_EQ(a.components.size(), b.components.size());
+  for (size_t i = 0; i < a.components.size(); ++i) {
+    EXPECT_EQ(a.components[i].plane_index, b.components[i].plane_index);
+    EXPECT_EQ(a.components[i].label, b.components[i].label);
+    EXPECT_EQ(a.components[i].score, b.components[i].score);
+  }
+  ASSERT_EQ(a.rejected.size(), b.rejected.size());
+  for (size_t i = 0; i < a.rejected.size(); ++i) {
+    EXPECT_EQ(a.rejected[i].plane_index, b.rejected[i].plane_index);
+    EXPECT_EQ(a.rejected[i].reason, b.rejected[i].reason);
+  }
+  EXPECT_EQ(a.floor_height_m, b.floor_height_m);
+  EXPECT_EQ(a.up_cam, b.up_cam);
+}
+
+TEST(Pipeline, KitchenGivesWallsAndFloorButNoFurniture) {
+  const auto seq = KitchenSequence(1);
+  Pipeline p(PipelineConfig{}, ClassMap::Preset("nyu40"), Eigen::Vector3d(0, 0, -1));
+  const FrameResult r = p.ProcessFrame(seq[0].frame, seq[0].labels);
+  ASSERT_FALSE(r.planes.empty());
+  EXPECT_EQ(r.up_source, components::UpSource::kGiven);
+  int floors = 0, walls = 0;
+  for (const auto& c : r.components) {
+    const int label =
+        testing::KitchenScene().rects[static_cast<size_t>(testing::RectOf(seq[0], r.planes[c.plane_index]))].label;
+    if (c.label == SemanticClass::kFloor) {
+      EXPECT_EQ(label, testing::kNyuFloor);
+      ++floors;
+      ASSERT_TRUE(c.plane_world.has_value());
+      EXPECT_NEAR(c.plane_world->normal.z(), 1.0, 0.01);
+      EXPECT_NEAR(c.plane_world->d, 0.0, 0.03);  // floor at z = 0
+    } else {
+      EXPECT_EQ(c.label, SemanticClass::kWall);
+      EXPECT_EQ(label, testing::kNyuWall);
+      ++walls;
+    }
+  }
+  EXPECT_EQ(floors, 1);
+  EXPECT_GE(walls, 1);
+  size_t accounted = r.rejected.size();
+  for (const auto& c : r.components) accounted += c.plane_indices.size();
+  EXPECT_EQ(accounted, r.planes.size());  // every plane is a component or has a reason
+}
+
+/// Without segmentation (the `none` ablation) the table top is still no floor (it is a step
+/// above the lowest floor), but vertical furniture fronts pass as walls.
+TEST(Pipeline, GeometryOnlyRejectsTableTop) {
+  const auto seq = KitchenSequence(1);
+  Pipeline p(PipelineConfig{}, ClassMap::Preset("nyu40"));
+  const FrameResult r = p.ProcessFrame(seq[0].frame, semantics::LabelMap{});
+  EXPECT_FALSE(r.has_segmentation);
+  EXPECT_EQ(r.up_source, components::UpSource::kFloor);
+  int floors = 0;
+  bool table_rejected = false;
+  for (const auto& c : r.components) {
+    if (c.label != SemanticClass::kFloor) continue;
+    ++floors;
+    EXPECT_EQ(testing::KitchenScene().rects[static_cast<size_t>(testing::RectOf(seq[0], r.planes[c.plane_index]))].label,
+              testing::kNyuFloor);
+  }
+  for (const auto& rj : r.rejected) table_rejected |= rj.reason == components::RejectReason::kAboveFloor;
+  EXPECT_EQ(floors, 1);
+  EXPECT_TRUE(table_rejected);
+}
+
+TEST(Runtime, ThreadedSpinEqualsSynchronousSteps) {
+  const auto seq = KitchenSequence(6);
+  PipelineConfig cfg;
+  std::vector<FrameResult> sync_results;
+  {
+    Pipeline p(cfg, ClassMap::Preset("nyu40"));
+    TableSegmenter seg(seq);
+    CollectSink sink;
+    Runtime rt(p, &seg, {&sink});
+    VectorSource src(seq);
+    while (rt.SpinOnce(src)) {
+    }
+    sync_results = sink.results;
+  }
+  Pipeline p(cfg, ClassMap::Preset("nyu40"));
+  TableSegmenter seg(seq);
+  CollectSink sink;
+  Runtime rt(p, &seg, {&sink}, RuntimeConfig{2});
+  VectorSource src(seq);
+  EXPECT_EQ(rt.Spin(src), seq.size());
+  ASSERT_EQ(sink.results.size(), sync_results.size());
+  ASSERT_EQ(sync_results.size(), seq.size());
+  size_t components = 0;
+  for (size_t i = 0; i < seq.size(); ++i) {
+    EXPECT_EQ(sink.results[i].frame_index, i);  // in order
+    ExpectSameResult(sink.results[i], sync_results[i]);
+    components += sink.results[i].components.size();
+  }
+  EXPECT_GT(components, seq.size());  // non-trivial output
+}
+
+class ThrowingSegmenter : public semantics::Segmenter {
+ public:
+  semantics::LabelMap Segment(const RgbdFrame& f) override {
+    if (f.index == 2) throw std::runtime_error("segmenter failed on frame 2");
+    return {};
+  }
+  std::string Name() const override { return "throwing"; }
+};
+
+TEST(Runtime, SpinRethrowsStageErrors) {
+  const auto seq = KitchenSequence(4);
+  Pipeline p(PipelineConfig{}, ClassMap::Preset("nyu40"));
+  ThrowingSegmenter seg;
+  CollectSink sink;
+  Runtime rt(p, &seg, {&sink});
+  VectorSource src(seq);
+  EXPECT_THROW(rt.Spin(src), std::runtime_error);
+  EXPECT_LE(sink.results.size(), 2u);
+}
+
+TEST(KeyframeSelector, EveryNAndMotion) {
+  KeyframeConfig c;
+  c.mode = KeyframeMode::kEveryN;
+  c.every_n = 3;
+  KeyframeSelector every(c);
+  std::vector<int> picked;
+  RgbdFrame f;
+  for (int i = 0; i < 7; ++i) {
+    f.index = static_cast<size_t>(i);
+    if (every.Update(f)) picked.push_back(i);
+  }
+  EXPECT_EQ(picked, (std::vector<int>{0, 3, 6}));
+
+  c.mode = KeyframeMode::kMotion;
+  c.min_translation_m = 0.10;
+  c.min_rotation_deg = 10.0;
+  KeyframeSelector motion(c);
+  picked.clear();
+  for (int i = 0; i < 8; ++i) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation().x() = 0.04 * i;  // 4 cm per frame: a keyframe every 3rd frame
+    if (i == 7) T.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).matrix();
+    f.index = static_cast<size_t>(i);
+    f.T_world_camera = T;
+    if (motion.Update(f)) picked.push_back(i);
+  }
+  EXPECT_EQ(picked, (std::vector<int>{0, 3, 6, 7}));
+}
+
+TEST(KeyframeMode, NamesRoundTrip) {
+  for (const auto& [value, name] : EnumNames<KeyframeMode>::kTable)
+    EXPECT_EQ(FromString<KeyframeMode>(name), value);
+}
+
+TEST(Runtime, KeyframeOnlyModeSkipsFrames) {
+  const auto seq = KitchenSequence(5);
+  PipelineConfig cfg;
+  cfg.keyframes.mode = KeyframeMode::kEveryN;
+  cfg.keyframes.every_n = 2;
+  Pipeline p(cfg, ClassMap::Preset("nyu40"));
+  CollectSink sink;
+  Runtime rt(p, nullptr, {&sink});
+  VectorSource src(seq);
+  EXPECT_EQ(rt.Spin(src), 3u);
+  ASSERT_EQ(sink.results.size(), 3u);
+  EXPECT_EQ(sink.results[1].frame_index, 2u);
+}
+
+TEST(PipelineConfig, ValidatesNestedConfigs) {
+  PipelineConfig c;
+  EXPECT_NO_THROW(c.Validate());
+  c.fusion.min_score = -1.0;
+  EXPECT_THROW(c.Validate(), std::invalid_argument);
+  EXPECT_THROW(Pipeline(c, ClassMap::Preset("nyu40")), std::invalid_argument);
+  EXPECT_THROW(Pipeline(PipelineConfig{}, ClassMap::Preset("nyu40"), Eigen::Vector3d::Zero()),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace strux::pipeline
