@@ -3,6 +3,8 @@
 /// result with the exact ground truth.
 #include <stdlib.h>
 
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -32,6 +34,7 @@ struct DemoOptions {
   std::string preset = "apartment";
   uint64_t seed = 1;
   int frames = 60;
+  double rate_hz = 5.0;
   std::string method = "organized";
   bool keep = false;
   bool per_frame = true;
@@ -66,6 +69,10 @@ struct Tally {
 };
 
 void RunDemo(const DemoOptions& o) {
+  // Frame buffers are allocated and freed at frame rate: keep them on the heap instead of
+  // mmap/munmap, whose page faults cost more than the ray casting itself (notably in VMs).
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   const auto t0 = Clock::now();
   // 1. Render the sequence.
   std::string dir = o.out_dir;
@@ -78,8 +85,20 @@ void RunDemo(const DemoOptions& o) {
   synth::SynthConfig cfg;
   cfg.seed = o.seed;
   cfg.trajectory.frames = o.frames;
-  std::printf("strux demo: rendering %d frames of the '%s' preset (seed %llu) into %s\n",
-              o.frames, o.preset.c_str(), static_cast<unsigned long long>(o.seed), dir.c_str());
+  cfg.trajectory.rate_hz = o.rate_hz;
+  // Remove a temporary folder however the demo ends.
+  struct Cleanup {
+    std::string dir;
+    bool active;
+    ~Cleanup() {
+      if (!active) return;
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } cleanup{dir, temporary && !o.keep};
+  std::printf("strux demo: rendering %d frames at %.0f Hz of the '%s' preset (seed %llu) into %s\n",
+              o.frames, o.rate_hz, o.preset.c_str(), static_cast<unsigned long long>(o.seed),
+              dir.c_str());
   const auto summary =
       synth::WriteSynthSequence(synth::MakePreset(o.preset, o.seed), cfg, dir);
   std::printf("  %zu surfaces, %zu building components, %zu rooms; render %.2f ms/frame "
@@ -136,12 +155,7 @@ void RunDemo(const DemoOptions& o) {
   std::printf("  total   %4d / %-4d %s\n", all.matched, all.visible, all.Percent().c_str());
   std::printf("plane detection: median %.2f ms/frame; demo total %.2f s\n", Median(det_ms),
               Ms(t0, Clock::now()) / 1000.0);
-  if (temporary && !o.keep) {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  } else {
-    std::printf("sequence kept in %s\n", dir.c_str());
-  }
+  if (!cleanup.active) std::printf("sequence kept in %s\n", dir.c_str());
 }
 
 }  // namespace
@@ -154,6 +168,9 @@ void RegisterDemo(CLI::App& app) {
   cmd->add_option("--preset", opts->preset, "Scene preset")->capture_default_str();
   cmd->add_option("--seed", opts->seed, "Seed")->capture_default_str();
   cmd->add_option("--frames", opts->frames, "Number of frames")->capture_default_str();
+  cmd->add_option("--rate-hz", opts->rate_hz,
+                  "Frame rate of the rendered walk (5 Hz: 60 frames cover 12 s of walking)")
+      ->capture_default_str();
   cmd->add_option("--method", opts->method, "Plane detector: organized or ransac")
       ->capture_default_str();
   cmd->add_flag("--keep", opts->keep, "Keep the temporary sequence folder");

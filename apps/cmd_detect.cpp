@@ -7,12 +7,15 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <fstream>
+#include <future>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "apps/commands.hpp"
@@ -160,10 +163,8 @@ void RunDetect(const DetectOptions& o) {
     // The effective configuration, loadable again with --config.
     const std::string path = o.out_dir + "/detect_config.yaml";
     std::ofstream cfg_out(path);
-    YAML::Node root;
-    root["detector"] = YAML::Load(io::ConfigToYaml(cfg));
     cfg_out << "# strux detect --dataset " << o.dataset << "\n"
-            << io::yaml_detail::Emit(root);
+            << io::ConfigToYaml(cfg, "detector");
     if (!cfg_out) throw io::InputError(path, "cannot write");
   }
 
@@ -171,13 +172,28 @@ void RunDetect(const DetectOptions& o) {
   std::vector<double> times_ms;
   size_t skipped = 0;
   const auto start = Clock::now();
+  // Frames are decoded ahead on worker threads (Read is const and thread-safe) so that image
+  // decoding, which costs more than the estimator, overlaps with detection.
+  const size_t window = std::max(1u, std::min(3u, std::thread::hardware_concurrency()));
+  std::deque<std::future<RgbdFrame>> ahead;
+  size_t next = 0;
+  auto refill = [&] {
+    while (next < selected.size() && ahead.size() < window) {
+      const size_t i = selected[next++];
+      ahead.push_back(std::async(std::launch::async, [&dataset, i] { return dataset->Read(i); }));
+    }
+  };
   for (size_t k = 0; k < selected.size(); ++k) {
     const size_t i = selected[k];
+    refill();
+    std::future<RgbdFrame> pending = std::move(ahead.front());
+    ahead.pop_front();
     RgbdFrame frame;
     detection::PlaneDetectionResult result;
     double ms = 0.0;
     try {
-      frame = dataset->Read(i);
+      frame = pending.get();
+      refill();
       const auto t0 = Clock::now();
       result = detector.Detect(frame.depth, frame.camera);
       ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();

@@ -2,6 +2,7 @@
 /// precision / recall / F1 of the building components of `strux detect --segmenter ...` against a
 /// strux synth sequence, as in the paper's Table III.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -74,7 +75,7 @@ void RunEvalFrames(const EvalOptions& o) {
   std::vector<eval::SequenceResult> results;
   for (const auto& [gt, pred] : Pairs(o)) {
     results.push_back(eval::EvaluateSynthSequence(gt, pred, cfg));
-    if (results.back().sequence.empty()) results.back().sequence = fs::path(gt).filename();
+    if (results.back().sequence.empty()) results.back().sequence = fs::path(gt).filename().string();
   }
   std::fputs(eval::FormatTable(results).c_str(), stdout);
   if (!o.csv.empty()) WriteText(o.csv, eval::FormatCsv(results));

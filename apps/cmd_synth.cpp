@@ -1,5 +1,7 @@
 /// strux synth: renders a synthetic RGB-D sequence of a preset or user scene in the TUM layout
 /// with full ground truth (docs/formats.md).
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>
@@ -28,6 +30,10 @@ struct SynthOptions {
 };
 
 void RunSynth(const SynthOptions& o) {
+  // Frame buffers are allocated and freed at frame rate: keep them on the heap instead of
+  // mmap/munmap, whose page faults cost more than the ray casting itself (notably in VMs).
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   if (o.list_presets) {
     for (const auto& n : synth::PresetNames()) std::printf("%s\n", n.c_str());
     return;

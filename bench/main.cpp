@@ -1,5 +1,6 @@
 /// \file main.cpp
-/// strux-bench: benchmarks of strux against its peers. Subcommand `planes` (bench/planes_bench.hpp).
+/// strux-bench: benchmarks of strux against its peers. Subcommand `planes`
+/// (bench/planes_bench.hpp).
 
 #include <CLI/CLI.hpp>
 #include <exception>
@@ -28,8 +29,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   planes->add_option("--peers", peers, "Comma-separated peers besides strux: open3d,pcl,opencv")
       ->capture_default_str();
-  planes->add_option("--voxels", opt.voxel_sizes_m,
-                     "Voxel sizes (m) for the Open3D / PCL RANSAC peers")
+  planes
+      ->add_option("--voxels", opt.voxel_sizes_m,
+                   "Voxel sizes (m) for the Open3D / PCL RANSAC peers")
       ->delimiter(',')
       ->capture_default_str();
   planes->add_option("--cpu", opt.cpu, "CPU to pin to with sched_setaffinity (-1: no pinning)")
@@ -39,6 +41,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   planes->add_option("--csv", opt.csv_path, "Also write the rows to this CSV file");
   planes->add_option("--json", opt.json_path, "Also write the rows to this JSON file");
+  planes->add_option("--frames-csv", opt.frames_csv_path,
+                     "Also write per-frame floor results of the real frames to this CSV file");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

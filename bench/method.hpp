@@ -22,7 +22,7 @@ namespace strux::bench {
 /// Planes of one frame in strux's canonical form, converted from a method's native output.
 struct MethodOutput {
   std::vector<DetectedPlane> planes;  ///< Canonical camera-frame planes (d > 0), stats filled.
-  size_t input_points = 0;  ///< Points the method worked on (valid pixels or voxels).
+  size_t input_points = 0;            ///< Points the method worked on (valid pixels or voxels).
 };
 
 /// One plane-extraction method, used as its users would use it. The factories below also limit

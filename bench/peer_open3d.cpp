@@ -4,13 +4,13 @@
 /// times. Only this file includes Open3D.
 
 #include <omp.h>
+#include <open3d/camera/PinholeCameraIntrinsic.h>
+#include <open3d/geometry/Image.h>
+#include <open3d/geometry/PointCloud.h>
+#include <open3d/utility/Random.h>
 
 #include <cstring>
 #include <memory>
-#include <open3d/geometry/Image.h>
-#include <open3d/geometry/PointCloud.h>
-#include <open3d/camera/PinholeCameraIntrinsic.h>
-#include <open3d/utility/Random.h>
 #include <sstream>
 
 #include "bench/method.hpp"
@@ -19,10 +19,10 @@ namespace strux::bench {
 namespace {
 
 /// Knobs shared by the iterated-RANSAC peers (same values for PCL, see peer_pcl.cpp).
-constexpr int kPlanes = 6;                 // planes extracted per frame
+constexpr int kPlanes = 6;                    // planes extracted per frame
 constexpr double kDistanceThresholdM = 0.02;  // RANSAC inlier distance
-constexpr int kRansacIterations = 1000;    // Open3D tutorial value
-constexpr double kMaxDepthM = 10.0;        // depth_trunc: drops 65535 (65.5 m or 13.1 m)
+constexpr int kRansacIterations = 1000;       // Open3D tutorial value
+constexpr double kMaxDepthM = 10.0;           // depth_trunc: drops 65535 (65.5 m or 13.1 m)
 
 class Open3dSegmentPlane final : public PlaneMethod {
  public:
@@ -39,8 +39,8 @@ class Open3dSegmentPlane final : public PlaneMethod {
     open3d::geometry::Image image;
     image.Prepare(depth.width(), depth.height(), 1, 2);
     std::memcpy(image.data_.data(), depth.raw.data.data(), depth.raw.data.size() * 2);
-    const open3d::camera::PinholeCameraIntrinsic intrinsic(
-        camera.width, camera.height, camera.fx, camera.fy, camera.cx, camera.cy);
+    const open3d::camera::PinholeCameraIntrinsic intrinsic(camera.width, camera.height, camera.fx,
+                                                           camera.fy, camera.cx, camera.cy);
     auto cloud = open3d::geometry::PointCloud::CreateFromDepthImage(
         image, intrinsic, Eigen::Matrix4d::Identity(), depth.depth_scale, kMaxDepthM);
     auto rest = cloud->VoxelDownSample(voxel_m_);
@@ -73,7 +73,7 @@ class Open3dSegmentPlane final : public PlaneMethod {
 }  // namespace
 
 MethodList MakeOpen3dMethods(const std::vector<double>& voxel_sizes_m) {
-  omp_set_num_threads(1);           // SegmentPlane / VoxelDownSample use OpenMP
+  omp_set_num_threads(1);            // SegmentPlane / VoxelDownSample use OpenMP
   open3d::utility::random::Seed(1);  // reproducible RANSAC samples
   MethodList methods;
   for (double v : voxel_sizes_m) methods.push_back(std::make_unique<Open3dSegmentPlane>(v));

@@ -6,9 +6,6 @@
 /// demo). Only this file includes PCL.
 
 #include <omp.h>
-
-#include <limits>
-#include <memory>
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
 #include <pcl/features/integral_image_normal.h>
@@ -18,6 +15,9 @@
 #include <pcl/point_types.h>
 #include <pcl/segmentation/organized_multi_plane_segmentation.h>
 #include <pcl/segmentation/sac_segmentation.h>
+
+#include <limits>
+#include <memory>
 #include <sstream>
 
 #include "bench/method.hpp"
@@ -161,8 +161,7 @@ class PclOrganizedMultiPlane final : public PlaneMethod {
     std::vector<pcl::PointIndices> label_indices, boundary_indices;
     coefficients_.clear();
     inliers_.clear();
-    mps.segmentAndRefine(regions, coefficients_, inliers_, labels, label_indices,
-                         boundary_indices);
+    mps.segmentAndRefine(regions, coefficients_, inliers_, labels, label_indices, boundary_indices);
   }
 
   MethodOutput Collect() const override {

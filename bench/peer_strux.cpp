@@ -20,21 +20,36 @@ class StruxPlaneDetector final : public PlaneMethod {
   }
 
   std::string Name() const override {
-    return method_ == detection::Method::kOrganized ? "strux PlaneDetector (organized, default)"
-                                                    : "strux PlaneDetector (ransac)";
+    return method_ == detection::Method::kOrganized ? "strux PlaneDetector organized (default)"
+                                                    : "strux PlaneDetector ransac";
   }
   std::string Family() const override { return "strux"; }
 
   void Run(const DepthImage& depth, const PinholeCamera& camera) override {
     depth_ = &depth;
+    camera_ = camera;
     result_ = detector_->Detect(depth, camera);
   }
 
   MethodOutput Collect() const override {
     MethodOutput out;
-    out.planes = result_.planes;
-    if (depth_ != nullptr) {
-      for (uint16_t r : depth_->raw.data) out.input_points += DepthImage::IsValid(r) ? 1 : 0;
+    if (depth_ == nullptr) return out;
+    for (uint16_t r : depth_->raw.data) out.input_points += DepthImage::IsValid(r) ? 1 : 0;
+    // Keep strux's planes; recompute centroid / stats / extent from the inlier pixels so that
+    // the support measures are computed exactly as for the peers (CanonicalPlane).
+    for (const auto& p : result_.planes) {
+      std::vector<Eigen::Vector3d> pts;
+      pts.reserve(p.inlier_pixels.size());
+      for (int32_t i : p.inlier_pixels) {
+        const float z = depth_->MetresAt(static_cast<size_t>(i));
+        if (z > 0.0f) pts.push_back(camera_.Backproject(i % camera_.width, i / camera_.width, z));
+      }
+      DetectedPlane dp =
+          CanonicalPlane(Eigen::Vector4d(p.plane_cam.normal.x(), p.plane_cam.normal.y(),
+                                         p.plane_cam.normal.z(), p.plane_cam.d),
+                         pts, p.inlier_pixels);
+      dp.id = p.id;
+      out.planes.push_back(std::move(dp));
     }
     return out;
   }
@@ -44,6 +59,7 @@ class StruxPlaneDetector final : public PlaneMethod {
   std::optional<detection::PlaneDetector> detector_;
   detection::PlaneDetectionResult result_;
   const DepthImage* depth_ = nullptr;
+  PinholeCamera camera_;
 };
 
 }  // namespace

@@ -40,11 +40,10 @@ constexpr double kMatchOffsetM = 0.10;
 constexpr size_t kMinVisiblePixels = 3000;
 // "Lowest horizontal plane": world normal within this of up, and at least this area.
 constexpr double kHorizontalTolDeg = 10.0;
-constexpr double kMinHorizontalAreaM2 = 0.25;
+constexpr double kMinHorizontalAreaM2 = 0.10;
 
 double WallNow() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 double CpuNow() {
   timespec ts{};
@@ -118,9 +117,11 @@ std::vector<BenchFrame> SyntheticFrames() {
     for (size_t i = 0; i < scene.rects.size(); ++i) {
       const int label = scene.rects[i].label;
       if ((label != 1 && label != 2) || count[i] < kMinVisiblePixels) continue;
-      f.truth.push_back({label == 2 ? "floor" : "wall",
-                         scene.rects[i].PlaneWorld().Transformed(T_camera_world).OrientedToward(
-                             Eigen::Vector3d::Zero())});
+      f.truth.push_back(
+          {label == 2 ? "floor" : "wall", scene.rects[i]
+                                              .PlaneWorld()
+                                              .Transformed(T_camera_world)
+                                              .OrientedToward(Eigen::Vector3d::Zero())});
     }
     frames.push_back(std::move(f));
   }
@@ -138,7 +139,8 @@ struct MethodStats {
   std::map<std::string, std::vector<double>> angle_err_deg, offset_err_cm;
   // Real: true-floor counts and the found floor's geometry.
   int floor_any = 0, floor_lowest = 0;
-  std::vector<double> floor_gravity_deg, floor_offset_m;
+  std::vector<double> floor_gravity_deg, floor_offset_m, floor_ref_deg;
+  std::vector<std::string> frame_lines;  // per-frame CSV lines (real part) for --frames-csv
 };
 
 /// Times `m` on `frame` (one run) and adds the sample.
@@ -196,12 +198,16 @@ void ScoreReal(const MethodOutput& out, const RgbdFrame& frame, const Plane& flo
     const Plane w = WorldUp(best->plane_cam, T, up);
     s.floor_gravity_deg.push_back(std::acos(std::clamp(w.normal.dot(up), -1.0, 1.0)) / kDeg);
     s.floor_offset_m.push_back(w.d);
+    s.floor_ref_deg.push_back(best_angle);
   }
-  // (2) The lowest horizontal plane (world normal within 10 deg of up, area >= 0.25 m^2).
+  // (2) The lowest horizontal plane (world normal within 10 deg of up, area >= 0.10 m^2; the
+  // area is the inliers' extent, computed the same way for every method).
   const DetectedPlane* lowest = nullptr;
   double lowest_h = 1e18;
   for (const auto& p : out.planes) {
-    const Plane w = WorldUp(p.plane_cam, T, up);
+    // The camera-facing normal must point up: a floor is seen from above (this rejects the
+    // undersides of tables and spurious planes seen from below).
+    const Plane w = p.plane_cam.OrientedToward(Eigen::Vector3d::Zero()).Transformed(T);
     if (w.normal.dot(up) < std::cos(kHorizontalTolDeg * kDeg)) continue;
     if (p.extent_m.x() * p.extent_m.y() < kMinHorizontalAreaM2) continue;
     const double h = up.dot(T * p.centroid_cam);
@@ -210,7 +216,24 @@ void ScoreReal(const MethodOutput& out, const RgbdFrame& frame, const Plane& flo
       lowest = &p;
     }
   }
-  if (lowest != nullptr && testing::FloorFound({*lowest}, frame, floor_world)) ++s.floor_lowest;
+  const bool lowest_ok = lowest != nullptr && testing::FloorFound({*lowest}, frame, floor_world);
+  if (lowest_ok) ++s.floor_lowest;
+  // Per-frame record: the best floor match and the lowest horizontal plane vs the reference.
+  std::ostringstream line;
+  line << frame.depth_name << "," << out.planes.size() << "," << (best != nullptr) << ",";
+  if (best != nullptr) {
+    line << best->plane_cam.AngleDeg(floor_cam) << "," << 100.0 * (best->plane_cam.d - floor_cam.d);
+  } else {
+    line << ",";
+  }
+  line << "," << lowest_ok << ",";
+  if (lowest != nullptr) {
+    line << lowest->plane_cam.AngleDeg(floor_cam) << ","
+         << 100.0 * (lowest->plane_cam.d - floor_cam.d) << "," << lowest_h;
+  } else {
+    line << ",,";
+  }
+  s.frame_lines.push_back(line.str());
 }
 
 void ScoreSynthetic(const MethodOutput& out, const BenchFrame& frame, MethodStats& s) {
@@ -237,8 +260,8 @@ std::vector<MethodStats> RunAll(MethodList& methods, const std::vector<BenchFram
   for (auto& m : methods) m->Run(frames.front().depth, frames.front().camera);  // warm-up
   for (int r = 0; r < repeats; ++r) {
     for (size_t f = 0; f < frames.size(); ++f) {
-      std::cerr << "\r[" << part << "] repeat " << r + 1 << "/" << repeats << ", frame "
-                << f + 1 << "/" << frames.size() << "   " << std::flush;
+      std::cerr << "\r[" << part << "] repeat " << r + 1 << "/" << repeats << ", frame " << f + 1
+                << "/" << frames.size() << "   " << std::flush;
       for (size_t k = 0; k < methods.size(); ++k) {
         if (r > 0 && Median(first_pass[k]) > kSlowMs) continue;
         TimeRun(*methods[k], frames[f], stats[k]);
@@ -288,7 +311,6 @@ std::string Ratio(double ms, double ref_ms) {
   return Fmt(ms / ref_ms, ms / ref_ms < 10 ? 2 : 0) + "x";
 }
 
-
 double Percentile(std::vector<double> v, double q) {
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
@@ -296,10 +318,10 @@ double Percentile(std::vector<double> v, double q) {
   return v[i];
 }
 
-/// Median time of strux's default estimator (the first strux method), NaN when it did not run.
+/// Median CPU time of strux's default estimator (the first strux method), NaN when it did not run.
 double ReferenceMs(const MethodList& methods, const std::vector<MethodStats>& stats) {
   for (size_t k = 0; k < methods.size(); ++k) {
-    if (methods[k]->Family() == "strux") return Median(stats[k].wall_ms);
+    if (methods[k]->Family() == "strux") return Median(stats[k].cpu_ms);
   }
   return std::nan("");
 }
@@ -443,6 +465,16 @@ int RunPlanesBench(const PlanesBenchOptions& opt) {
                                   ScoreReal(out, (*real)[f], floor_world, up, s);
                                 });
       const double ref_ms = ReferenceMs(methods, stats);
+      if (!opt.frames_csv_path.empty()) {
+        std::ofstream fc(opt.frames_csv_path);
+        if (!fc) throw std::runtime_error(opt.frames_csv_path + ": cannot write");
+        fc << "method,frame,planes,floor_found,floor_angle_deg,floor_dd_cm,lowest_is_floor,"
+              "lowest_angle_deg,lowest_dd_cm,lowest_height_m\n";
+        for (size_t k = 0; k < methods.size(); ++k) {
+          for (const auto& l : stats[k].frame_lines)
+            fc << "\"" << methods[k]->Name() << "\"," << l << "\n";
+        }
+      }
       const double ref_floor_deg =
           std::acos(std::clamp(std::abs(floor_world.normal.dot(up)), 0.0, 1.0)) / kDeg;
       const int n = static_cast<int>(frames.size());
@@ -453,10 +485,14 @@ int RunPlanesBench(const PlanesBenchOptions& opt) {
          << Fmt(ref_floor_deg, 2)
          << " deg from gravity-direction.txt) within 2 deg and 3 cm. \"lowest horizontal\" = "
             "the method's lowest plane whose world normal is within 10 deg of up and whose "
-            "extent is >= 0.25 m^2 is that floor. Floor angle and offset std are over the frames "
+            "extent (sqrt(12 lambda1) x sqrt(12 lambda2) of its inliers) is >= 0.10 m^2 is that "
+            "floor. Floor angle and offset std are over the frames "
             "where the floor was found (best-matching plane). x strux = median time / strux "
-            "default median time in this run.\n\n"
-         << "| method | median ms/frame | CPU ms/frame | x strux | planes/frame | points/frame | true floor "
+            "default median CPU time in this run (CPU time of the pinned process: on a shared "
+            "machine it "
+            "is not inflated by preemption as wall time is).\n\n"
+         << "| method | CPU ms/frame (median) | wall ms/frame (median) | x strux (CPU) | "
+            "planes/frame | points/frame | true floor "
             "(any plane) | true floor (lowest horizontal) | floor angle to gravity (deg) | floor "
             "offset std (cm) |\n"
          << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
@@ -464,17 +500,19 @@ int RunPlanesBench(const PlanesBenchOptions& opt) {
         const MethodStats& s = stats[k];
         const double ms = Median(s.wall_ms), cpu = Median(s.cpu_ms);
         const double planes = s.planes / std::max(1, s.frames);
-        md << "| " << methods[k]->Name() << " | " << Fmt(ms, ms < 10 ? 2 : 1) << " | "
-           << Fmt(cpu, cpu < 10 ? 2 : 1) << " | " << Ratio(ms, ref_ms) << " | " << Fmt(planes, 1)
-           << " | " << Fmt(s.input_points / std::max(1, s.frames), 0) << " | " << s.floor_any << "/" << n << " | " << s.floor_lowest << "/" << n << " | "
-           << Fmt(Mean(s.floor_gravity_deg), 2) << " | "
-           << Fmt(100.0 * StdDev(s.floor_offset_m), 2) << " |\n";
+        md << "| " << methods[k]->Name() << " | " << Fmt(cpu, cpu < 10 ? 2 : 1) << " | "
+           << Fmt(ms, ms < 10 ? 2 : 1) << " | " << Ratio(cpu, ref_ms) << " | " << Fmt(planes, 1)
+           << " | " << Fmt(s.input_points / std::max(1, s.frames), 0) << " | " << s.floor_any << "/"
+           << n << " | " << s.floor_lowest << "/" << n << " | " << Fmt(Mean(s.floor_gravity_deg), 2)
+           << " | " << Fmt(100.0 * StdDev(s.floor_offset_m), 2) << " |\n";
         rows.push_back({"real",
                         methods[k]->Name(),
                         {{"median_ms", ms},
                          {"cpu_ms", cpu},
                          {"p90_ms", Percentile(s.wall_ms, 0.9)},
-                         {"ratio_to_strux", ms / ref_ms},
+                         {"cpu_p90_ms", Percentile(s.cpu_ms, 0.9)},
+                         {"ratio_to_strux_cpu", cpu / ref_ms},
+                         {"floor_angle_to_reference_deg", Mean(s.floor_ref_deg)},
                          {"planes_per_frame", planes},
                          {"input_points_per_frame", s.input_points / std::max(1, s.frames)},
                          {"timed_runs", static_cast<double>(s.wall_ms.size())},
@@ -501,12 +539,13 @@ int RunPlanesBench(const PlanesBenchOptions& opt) {
        << " pixels) is found when a detected plane is within " << kMatchAngleDeg << " deg and "
        << 100 * kMatchOffsetM
        << " cm of it; errors are means over the found ones (camera frame).\n\n"
-       << "| method | median ms/frame | x strux | floor found | floor normal err (deg) | floor "
+       << "| method | CPU ms/frame (median) | wall ms/frame (median) | x strux (CPU) | floor found "
+          "| floor normal err (deg) | floor "
           "offset err (cm) | walls found | wall normal err (deg) | wall offset err (cm) |\n"
-       << "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+       << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for (size_t k = 0; k < methods.size(); ++k) {
       const MethodStats& s = stats[k];
-      const double ms = Median(s.wall_ms);
+      const double ms = Median(s.wall_ms), cpu = Median(s.cpu_ms);
       auto get = [](const std::map<std::string, int>& m, const std::string& key) {
         const auto it = m.find(key);
         return it == m.end() ? 0 : it->second;
@@ -515,17 +554,18 @@ int RunPlanesBench(const PlanesBenchOptions& opt) {
         const auto it = m.find(key);
         return it == m.end() ? std::nan("") : Mean(it->second);
       };
-      md << "| " << methods[k]->Name() << " | " << Fmt(ms, ms < 10 ? 2 : 1) << " | "
-         << Ratio(ms, ref_ms) << " | " << get(s.found, "floor") << "/" << get(s.total, "floor")
-         << " | " << Fmt(errs(s.angle_err_deg, "floor"), 2) << " | "
+      md << "| " << methods[k]->Name() << " | " << Fmt(cpu, cpu < 10 ? 2 : 1) << " | "
+         << Fmt(ms, ms < 10 ? 2 : 1) << " | " << Ratio(cpu, ref_ms) << " | "
+         << get(s.found, "floor") << "/" << get(s.total, "floor") << " | "
+         << Fmt(errs(s.angle_err_deg, "floor"), 2) << " | "
          << Fmt(errs(s.offset_err_cm, "floor"), 2) << " | " << get(s.found, "wall") << "/"
          << get(s.total, "wall") << " | " << Fmt(errs(s.angle_err_deg, "wall"), 2) << " | "
          << Fmt(errs(s.offset_err_cm, "wall"), 2) << " |\n";
       rows.push_back({"synthetic",
                       methods[k]->Name(),
                       {{"median_ms", ms},
-                       {"cpu_ms", Median(s.cpu_ms)},
-                       {"ratio_to_strux", ms / ref_ms},
+                       {"cpu_ms", cpu},
+                       {"ratio_to_strux_cpu", cpu / ref_ms},
                        {"planes_per_frame", s.planes / std::max(1, s.frames)},
                        {"input_points_per_frame", s.input_points / std::max(1, s.frames)},
                        {"timed_runs", static_cast<double>(s.wall_ms.size())},

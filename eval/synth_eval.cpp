@@ -1,6 +1,7 @@
 #include "eval/synth_eval.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -95,6 +96,10 @@ SequenceResult EvaluateSynthSequence(const std::string& gt_dir, const std::strin
     }
     Image<uint16_t> mask(instance.width, instance.height, 1, 0);
     if (!det.empty()) mask = io::ReadComponentMask(io::ComponentMaskPath(pred_dir, frame));
+    if (getenv("STRUX_EVAL_DEBUG")) {
+      for (const auto& g : gt) fprintf(stderr, "gt %d %s n=(%.3f %.3f %.3f) d=%.3f px=%d\n", g.component_id, g.label.c_str(), g.plane_cam.normal.x(), g.plane_cam.normal.y(), g.plane_cam.normal.z(), g.plane_cam.d, g.pixels);
+      for (const auto& d : det) fprintf(stderr, "det %d %s n=(%.3f %.3f %.3f) d=%.3f\n", d.mask_id, d.label.c_str(), d.plane_cam.normal.x(), d.plane_cam.normal.y(), d.plane_cam.normal.z(), d.plane_cam.d);
+    }
     res.counts += EvaluateFrame(gt, comp_img, det, mask, config);
     ++res.frames;
   }

@@ -94,6 +94,16 @@ std::string FormatDouble(double v) {
   return buf;
 }
 
+std::string FormatFloat(float v) {
+  if (!std::isfinite(v)) return FormatDouble(v);
+  char buf[40];
+  for (int prec = 6; prec <= 9; ++prec) {
+    std::snprintf(buf, sizeof(buf), "%.*g", prec, static_cast<double>(v));
+    if (std::strtof(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
 std::string Describe(const YAML::Node& n) {
   if (!n || n.IsNull()) return "nothing";
   if (n.IsMap()) return "a map";

@@ -31,7 +31,8 @@ bool ParseDouble(const std::string& s, double& out);  ///< Also .inf/.nan and na
 bool ParseInt(const std::string& s, long long& out);  ///< Decimal integers only.
 bool ParseBool(const std::string& s, bool& out);      ///< true/false/yes/no/on/off.
 std::string FormatDouble(double v);                   ///< Shortest text that reads back exactly.
-std::string Describe(const YAML::Node& n);            ///< "'abc'", "a map", "a list"...
+std::string FormatFloat(float v);           ///< Shortest text that reads back exactly as a float.
+std::string Describe(const YAML::Node& n);  ///< "'abc'", "a map", "a list"...
 std::string Key(const std::string& prefix, const std::string& name);
 
 template <typename T>
@@ -42,16 +43,16 @@ struct IsVector<std::vector<T, A>> : std::true_type {};
 template <typename C, typename = void>
 struct HasValidate : std::false_type {};
 template <typename C>
-struct HasValidate<C, std::void_t<decltype(std::declval<const C&>().Validate())>>
-    : std::true_type {};
+struct HasValidate<C, std::void_t<decltype(std::declval<const C&>().Validate())>> : std::true_type {
+};
 
 template <typename T>
 struct AlwaysFalse : std::false_type {};
 
 [[noreturn]] inline void Fail(const std::string& where, const std::string& key,
                               const std::string& problem) {
-  throw InputError(where, (key.empty() ? std::string("top level") : "key '" + key + "'") + ": " +
-                              problem);
+  throw InputError(where,
+                   (key.empty() ? std::string("top level") : "key '" + key + "'") + ": " + problem);
 }
 
 template <typename C>
@@ -187,6 +188,8 @@ YAML::Node WriteValue(const T& v) {
     return YAML::Node(v ? "true" : "false");
   } else if constexpr (std::is_enum_v<T>) {
     return YAML::Node(ToString(v));
+  } else if constexpr (std::is_same_v<T, float>) {
+    return YAML::Node(FormatFloat(v));
   } else if constexpr (std::is_floating_point_v<T>) {
     return YAML::Node(FormatDouble(static_cast<double>(v)));
   } else if constexpr (std::is_integral_v<T>) {
@@ -226,11 +229,15 @@ C LoadConfigYaml(const std::string& path, const std::string& section = "") {
   return ConfigFromYaml<C>(root, path);
 }
 
-/// `cfg` as a YAML document (block maps, lists in flow style, doubles that read back exactly).
+/// `cfg` as a YAML document (block maps, lists in flow style, numbers that read back exactly).
+/// With a non-empty `section` the config is nested under that key (as LoadConfigYaml reads it).
 template <typename C>
-std::string ConfigToYaml(const C& cfg) {
+std::string ConfigToYaml(const C& cfg, const std::string& section = "") {
   static_assert(HasVisitFields<C>::value, "ConfigToYaml needs a Config with VisitFields");
-  return yaml_detail::Emit(yaml_detail::WriteValue(cfg));
+  if (section.empty()) return yaml_detail::Emit(yaml_detail::WriteValue(cfg));
+  YAML::Node root(YAML::NodeType::Map);
+  root[section] = yaml_detail::WriteValue(cfg);
+  return yaml_detail::Emit(root);
 }
 
 }  // namespace strux::io

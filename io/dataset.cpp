@@ -56,8 +56,8 @@ std::vector<double> ReadNumbers(const std::string& path, bool error_is_frame) {
 Eigen::Isometry3d ReadPoseMatrix(const std::string& path) {
   const std::vector<double> v = ReadNumbers(path, true);
   if (v.size() != 16) {
-    throw BadFrameError(path, "pose must be 16 numbers (4x4 matrix), got " +
-                                  std::to_string(v.size()));
+    throw BadFrameError(path,
+                        "pose must be 16 numbers (4x4 matrix), got " + std::to_string(v.size()));
   }
   Eigen::Matrix4d M;
   for (int r = 0; r < 4; ++r)
@@ -68,8 +68,9 @@ Eigen::Isometry3d ReadPoseMatrix(const std::string& path) {
   const double ortho_err = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (ortho_err > 1e-3 || R.determinant() < 0.0 ||
       (M.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6) {
-    throw BadFrameError(path, "pose is not a rigid transform (rotation not orthonormal or last "
-                              "row not 0 0 0 1)");
+    throw BadFrameError(path,
+                        "pose is not a rigid transform (rotation not orthonormal or last "
+                        "row not 0 0 0 1)");
   }
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   // Re-orthonormalize: the files hold 7-8 significant digits.
@@ -94,9 +95,9 @@ struct FrameEntry {
   double timestamp = 0.0;
   std::string color_path;  ///< Empty when the dataset has no colour for this frame.
   std::string depth_path;
-  std::string pose_path;   ///< Per-frame pose file read in Read(); empty for none.
+  std::string pose_path;  ///< Per-frame pose file read in Read(); empty for none.
   std::optional<Eigen::Isometry3d> T_world_camera;  ///< Pose known at open (TUM).
-  std::string pose_problem;  ///< Non-empty: the frame's pose is bad (BadFrameError on Read).
+  std::string pose_problem;       ///< Non-empty: the frame's pose is bad (BadFrameError on Read).
   std::string pose_problem_file;  ///< The file holding the bad pose.
 };
 
@@ -109,9 +110,14 @@ class IndexedDataset final : public Dataset {
   IndexedDataset(std::string kind, std::string dir, std::vector<FrameEntry> frames,
                  PinholeCamera camera, double depth_scale, ColorSize color_size,
                  std::optional<Eigen::Vector3d> gravity, const DatasetOptions& options)
-      : kind_(std::move(kind)), dir_(std::move(dir)), frames_(std::move(frames)),
-        camera_(camera), depth_scale_(depth_scale), color_size_(color_size),
-        gravity_(std::move(gravity)), options_(options) {}
+      : kind_(std::move(kind)),
+        dir_(std::move(dir)),
+        frames_(std::move(frames)),
+        camera_(camera),
+        depth_scale_(depth_scale),
+        color_size_(color_size),
+        gravity_(std::move(gravity)),
+        options_(options) {}
 
   size_t size() const override { return frames_.size(); }
   PinholeCamera Camera() const override { return camera_; }
@@ -136,11 +142,11 @@ class IndexedDataset final : public Dataset {
 
     f.depth = ReadDepthImage(e.depth_path, depth_scale_);
     if (f.depth.width() != camera_.width || f.depth.height() != camera_.height) {
-      throw BadFrameError(e.depth_path,
-                          "depth image is " + std::to_string(f.depth.width()) + "x" +
-                              std::to_string(f.depth.height()) + ", expected " +
-                              std::to_string(camera_.width) + "x" +
-                              std::to_string(camera_.height) + " like the dataset's other frames");
+      throw BadFrameError(e.depth_path, "depth image is " + std::to_string(f.depth.width()) + "x" +
+                                            std::to_string(f.depth.height()) + ", expected " +
+                                            std::to_string(camera_.width) + "x" +
+                                            std::to_string(camera_.height) +
+                                            " like the dataset's other frames");
     }
     if (options_.check_depth) CheckDepthPlausible(f.depth, e.depth_path);
 
@@ -156,11 +162,11 @@ class IndexedDataset final : public Dataset {
       } else {
         f.color = ReadColorImage(e.color_path);
         if (f.color.width != f.depth.width() || f.color.height != f.depth.height()) {
-          throw BadFrameError(e.color_path,
-                              "colour image is " + std::to_string(f.color.width) + "x" +
-                                  std::to_string(f.color.height) + " but depth image " +
-                                  f.depth_name + " is " + std::to_string(f.depth.width()) + "x" +
-                                  std::to_string(f.depth.height()));
+          throw BadFrameError(e.color_path, "colour image is " + std::to_string(f.color.width) +
+                                                "x" + std::to_string(f.color.height) +
+                                                " but depth image " + f.depth_name + " is " +
+                                                std::to_string(f.depth.width()) + "x" +
+                                                std::to_string(f.depth.height()));
         }
       }
     }
@@ -227,8 +233,8 @@ void ApplyIntrinsicsOverride(PinholeCamera& camera, const DatasetOptions& option
 double DepthScale(double dataset_default, const DatasetOptions& options) {
   const double s = options.depth_scale.value_or(dataset_default);
   if (!(s > 0.0) || !std::isfinite(s)) {
-    throw BadDatasetError("--depth-scale", "depth scale must be positive, got " +
-                                               std::to_string(s));
+    throw BadDatasetError("--depth-scale",
+                          "depth scale must be positive, got " + std::to_string(s));
   }
   return s;
 }
@@ -286,15 +292,14 @@ std::vector<StampedFile> ReadStampedList(const std::string& path) {
   for (const auto& [line, toks] : ReadListLines(path)) {
     double t = 0.0;
     if (toks.size() != 2 || !ParseDouble(toks[0], t) || !std::isfinite(t)) {
-      throw BadDatasetError(path, "line " + std::to_string(line) +
-                                      ": expected 'timestamp filename'");
+      throw BadDatasetError(path,
+                            "line " + std::to_string(line) + ": expected 'timestamp filename'");
     }
     files.push_back({t, toks[1]});
   }
-  std::stable_sort(files.begin(), files.end(),
-                   [](const StampedFile& a, const StampedFile& b) {
-                     return a.timestamp < b.timestamp;
-                   });
+  std::stable_sort(files.begin(), files.end(), [](const StampedFile& a, const StampedFile& b) {
+    return a.timestamp < b.timestamp;
+  });
   return files;
 }
 
@@ -445,17 +450,15 @@ std::unique_ptr<Dataset> OpenTumLayout(const std::string& kind, const std::strin
 
   const PinholeCamera cam =
       kind == "icl" ? PinholeCamera{481.2, -480.0, 319.5, 239.5, 640, 480} : TumCamera(dir);
-  return Finish(kind, dir, std::move(frames), cam, 5000.0, ColorSize::kMustMatch, gravity,
-                options);
+  return Finish(kind, dir, std::move(frames), cam, 5000.0, ColorSize::kMustMatch, gravity, options);
 }
 
 // ---------------------------------------------------------------------------------------------
 // ScanNet exported frames: color/N.jpg, depth/N.png, pose/N.txt, intrinsic/intrinsic_depth.txt.
 
 bool AllDigits(const std::string& s) {
-  return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) {
-    return std::isdigit(c) != 0;
-  });
+  return !s.empty() &&
+         std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
 }
 
 std::unique_ptr<Dataset> OpenScanNet(const std::string& dir, const DatasetOptions& options) {
@@ -588,8 +591,8 @@ std::unique_ptr<Dataset> OpenDataset(const std::string& spec, const DatasetOptio
       dir = spec;
       kind = DetectKind(dir);
     } else if (colon != std::string::npos) {
-      throw BadDatasetError(spec, "unknown dataset kind '" + kind +
-                                      "' (valid: tum, icl, scannet, 7scenes)");
+      throw BadDatasetError(
+          spec, "unknown dataset kind '" + kind + "' (valid: tum, icl, scannet, 7scenes)");
     } else {
       throw BadDatasetError(spec, "expected KIND:DIR with KIND one of tum, icl, scannet, 7scenes");
     }

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace strux::io {
 
@@ -11,7 +12,8 @@ namespace strux::io {
 class InputError : public std::runtime_error {
  public:
   InputError(std::string path, std::string problem)
-      : std::runtime_error(path + ": " + problem), path_(std::move(path)),
+      : std::runtime_error(path + ": " + problem),
+        path_(std::move(path)),
         problem_(std::move(problem)) {}
   const std::string& path() const { return path_; }
   const std::string& problem() const { return problem_; }

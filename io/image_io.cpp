@@ -22,36 +22,81 @@ namespace fs = std::filesystem;
 std::string DescribeType(const cv::Mat& m) {
   const char* depth = "unknown-depth";
   switch (m.depth()) {
-    case CV_8U: depth = "8-bit"; break;
-    case CV_8S: depth = "8-bit signed"; break;
-    case CV_16U: depth = "16-bit"; break;
-    case CV_16S: depth = "16-bit signed"; break;
-    case CV_32S: depth = "32-bit integer"; break;
-    case CV_32F: depth = "32-bit float"; break;
-    case CV_64F: depth = "64-bit float"; break;
-    default: break;
+    case CV_8U:
+      depth = "8-bit";
+      break;
+    case CV_8S:
+      depth = "8-bit signed";
+      break;
+    case CV_16U:
+      depth = "16-bit";
+      break;
+    case CV_16S:
+      depth = "16-bit signed";
+      break;
+    case CV_32S:
+      depth = "32-bit integer";
+      break;
+    case CV_32F:
+      depth = "32-bit float";
+      break;
+    case CV_64F:
+      depth = "64-bit float";
+      break;
+    default:
+      break;
   }
   return std::string(depth) + " " + std::to_string(m.channels()) + "-channel";
 }
 
 /// Reads the whole file into memory (so that a missing or unreadable file gets its own message
-/// and OpenCV only ever sees bytes), then decodes it with `flags`.
-cv::Mat DecodeFile(const std::string& path, int flags) {
+/// and OpenCV only ever sees bytes).
+std::vector<uchar> ReadBytes(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw BadFrameError(path, "file not found");
   if (fs::is_directory(path, ec)) throw BadFrameError(path, "is a folder, expected an image");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw BadFrameError(path, "cannot open file for reading");
-  std::vector<uchar> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) throw BadFrameError(path, "cannot open file for reading");
+  std::vector<uchar> bytes;
+  const auto size = fs::file_size(path, ec);
+  if (!ec) bytes.resize(static_cast<size_t>(size));
+  const size_t got = bytes.empty() ? 0 : std::fread(bytes.data(), 1, bytes.size(), f);
+  std::fclose(f);
+  if (got != bytes.size()) throw BadFrameError(path, "read error");
   if (bytes.empty()) throw BadFrameError(path, "file is empty");
-  cv::Mat m;
+  return bytes;
+}
+
+/// Decodes `bytes` with `flags` into `*dst` (reusing its buffer when size and type match).
+void DecodeInto(const std::string& path, const std::vector<uchar>& bytes, int flags, cv::Mat* dst) {
   try {
-    m = cv::imdecode(bytes, flags);
+    cv::imdecode(bytes, flags, dst);
   } catch (const cv::Exception& e) {
     throw BadFrameError(path, std::string("cannot decode image: ") + e.what());
   }
-  if (m.empty()) throw BadFrameError(path, "cannot decode image (corrupt or unsupported format)");
+  if (dst->empty()) {
+    throw BadFrameError(path, "cannot decode image (corrupt or unsupported format)");
+  }
+}
+
+cv::Mat DecodeFile(const std::string& path, int flags) {
+  cv::Mat m;
+  DecodeInto(path, ReadBytes(path), flags, &m);
   return m;
+}
+
+/// PNG IHDR size from the first bytes of a file in memory.
+std::optional<std::pair<int, int>> PngSizeOf(const unsigned char* h, size_t n) {
+  static constexpr std::array<unsigned char, 8> kSig{0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (n < 24 || !std::equal(kSig.begin(), kSig.end(), h)) return std::nullopt;
+  if (h[12] != 'I' || h[13] != 'H' || h[14] != 'D' || h[15] != 'R') return std::nullopt;
+  auto be32 = [&](int o) {
+    return static_cast<int>((uint32_t{h[o]} << 24) | (uint32_t{h[o + 1]} << 16) |
+                            (uint32_t{h[o + 2]} << 8) | uint32_t{h[o + 3]});
+  };
+  const int w = be32(16), hgt = be32(20);
+  if (w <= 0 || hgt <= 0 || w > (1 << 16) || hgt > (1 << 16)) return std::nullopt;
+  return std::make_pair(w, hgt);
 }
 
 }  // namespace
@@ -60,18 +105,28 @@ DepthImage ReadDepthImage(const std::string& path, double depth_scale) {
   if (!(depth_scale > 0.0) || !std::isfinite(depth_scale)) {
     throw BadFrameError(path, "depth scale must be positive, got " + std::to_string(depth_scale));
   }
-  const cv::Mat m = DecodeFile(path, cv::IMREAD_UNCHANGED);
-  if (m.type() != CV_16UC1) {
-    throw BadFrameError(path, "depth image must be 16-bit single-channel, got " +
-                                  DescribeType(m) + " (" + std::to_string(m.cols) + "x" +
-                                  std::to_string(m.rows) + ")");
-  }
+  const std::vector<uchar> bytes = ReadBytes(path);
   DepthImage depth;
   depth.depth_scale = depth_scale;
-  depth.raw = Image<uint16_t>(m.cols, m.rows, 1);
-  for (int v = 0; v < m.rows; ++v) {
-    const uint16_t* row = m.ptr<uint16_t>(v);
-    std::copy(row, row + m.cols, depth.raw.data.begin() + static_cast<size_t>(v) * m.cols);
+  // For a PNG, decode straight into the result's buffer (no second allocation and copy).
+  cv::Mat m;
+  if (const auto wh = PngSizeOf(bytes.data(), bytes.size())) {
+    depth.raw = Image<uint16_t>(wh->first, wh->second, 1);
+    m = cv::Mat(wh->second, wh->first, CV_16UC1, depth.raw.data.data());
+  }
+  const uint16_t* const own = depth.raw.data.data();
+  DecodeInto(path, bytes, cv::IMREAD_UNCHANGED, &m);
+  if (m.type() != CV_16UC1) {
+    throw BadFrameError(path, "depth image must be 16-bit single-channel, got " + DescribeType(m) +
+                                  " (" + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
+                                  ")");
+  }
+  if (m.ptr<uint16_t>(0) != own || depth.raw.data.empty()) {
+    depth.raw = Image<uint16_t>(m.cols, m.rows, 1);
+    for (int v = 0; v < m.rows; ++v) {
+      const uint16_t* row = m.ptr<uint16_t>(v);
+      std::copy(row, row + m.cols, depth.raw.data.begin() + static_cast<size_t>(v) * m.cols);
+    }
   }
   return depth;
 }
@@ -85,12 +140,18 @@ ColorImage ReadColorImage(const std::string& path, int width, int height) {
   }
   cv::Mat rgb;
   switch (m.channels()) {
-    case 1: cv::cvtColor(m, rgb, cv::COLOR_GRAY2RGB); break;
-    case 3: cv::cvtColor(m, rgb, cv::COLOR_BGR2RGB); break;
-    case 4: cv::cvtColor(m, rgb, cv::COLOR_BGRA2RGB); break;
+    case 1:
+      cv::cvtColor(m, rgb, cv::COLOR_GRAY2RGB);
+      break;
+    case 3:
+      cv::cvtColor(m, rgb, cv::COLOR_BGR2RGB);
+      break;
+    case 4:
+      cv::cvtColor(m, rgb, cv::COLOR_BGRA2RGB);
+      break;
     default:
-      throw BadFrameError(path, "colour image must have 1, 3 or 4 channels, got " +
-                                    DescribeType(m));
+      throw BadFrameError(path,
+                          "colour image must have 1, 3 or 4 channels, got " + DescribeType(m));
   }
   if (width > 0 && height > 0 && (rgb.cols != width || rgb.rows != height)) {
     cv::Mat resized;
@@ -112,16 +173,7 @@ std::optional<std::pair<int, int>> ReadPngSize(const std::string& path) {
   if (!in) return std::nullopt;
   std::array<unsigned char, 24> h{};
   if (!in.read(reinterpret_cast<char*>(h.data()), h.size())) return std::nullopt;
-  static constexpr std::array<unsigned char, 8> kSig{0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (!std::equal(kSig.begin(), kSig.end(), h.begin())) return std::nullopt;
-  if (h[12] != 'I' || h[13] != 'H' || h[14] != 'D' || h[15] != 'R') return std::nullopt;
-  auto be32 = [&](int o) {
-    return static_cast<int>((uint32_t{h[o]} << 24) | (uint32_t{h[o + 1]} << 16) |
-                            (uint32_t{h[o + 2]} << 8) | uint32_t{h[o + 3]});
-  };
-  const int w = be32(16), hgt = be32(20);
-  if (w <= 0 || hgt <= 0) return std::nullopt;
-  return std::make_pair(w, hgt);
+  return PngSizeOf(h.data(), h.size());
 }
 
 std::optional<double> MedianDepthM(const DepthImage& depth) {
@@ -158,8 +210,7 @@ void CheckDepthPlausible(const DepthImage& depth, const std::string& path) {
 }
 
 void WriteDepthPng(const std::string& path, const DepthImage& depth) {
-  cv::Mat m(depth.height(), depth.width(), CV_16UC1,
-            const_cast<uint16_t*>(depth.raw.data.data()));
+  cv::Mat m(depth.height(), depth.width(), CV_16UC1, const_cast<uint16_t*>(depth.raw.data.data()));
   bool ok = false;
   try {
     ok = cv::imwrite(path, m);

@@ -35,8 +35,8 @@ class JsonlWriter {
   /// Throws InputError when that fails. No Write() after Commit().
   std::string Commit();
 
-  size_t lines() const { return lines_; }                    ///< Records written so far.
-  const std::string& final_path() const { return final_path_; }  ///< DIR/NAME.
+  size_t lines() const { return lines_; }                            ///< Records written so far.
+  const std::string& final_path() const { return final_path_; }      ///< DIR/NAME.
   const std::string& partial_path() const { return partial_path_; }  ///< DIR/NAME.partial.
 
  private:
@@ -49,9 +49,9 @@ class JsonlWriter {
 
 /// The planes of one frame, as written to planes.jsonl.
 struct PlanesRecord {
-  size_t frame = 0;         ///< Index of the frame in the sequence.
-  double timestamp = 0.0;   ///< Seconds (dataset clock).
-  double time_ms = 0.0;     ///< Estimator time for this frame, milliseconds.
+  size_t frame = 0;        ///< Index of the frame in the sequence.
+  double timestamp = 0.0;  ///< Seconds (dataset clock).
+  double time_ms = 0.0;    ///< Estimator time for this frame, milliseconds.
   const std::vector<DetectedPlane>* planes = nullptr;  ///< Camera-frame planes (not owned).
   std::optional<Eigen::Isometry3d> T_world_camera;     ///< When known: adds world planes.
 };

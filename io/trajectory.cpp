@@ -44,8 +44,8 @@ Trajectory ReadTumTrajectory(const std::string& path) {
     }
     if (n != 8) {
       throw BadDatasetError(path, "line " + std::to_string(line_no) +
-                                      ": expected 'timestamp tx ty tz qx qy qz qw', got '" +
-                                      line + "'");
+                                      ": expected 'timestamp tx ty tz qx qy qz qw', got '" + line +
+                                      "'");
     }
     if (!std::isfinite(v[0])) {
       throw BadDatasetError(path, "line " + std::to_string(line_no) + ": non-finite timestamp");
@@ -61,10 +61,9 @@ Trajectory ReadTumTrajectory(const std::string& path) {
     p.q_world_camera = q;
     traj.samples.push_back(p);
   }
-  std::stable_sort(traj.samples.begin(), traj.samples.end(),
-                   [](const StampedPose& a, const StampedPose& b) {
-                     return a.timestamp < b.timestamp;
-                   });
+  std::stable_sort(
+      traj.samples.begin(), traj.samples.end(),
+      [](const StampedPose& a, const StampedPose& b) { return a.timestamp < b.timestamp; });
   return traj;
 }
 
@@ -73,9 +72,8 @@ InterpolatedPose InterpolatePose(const Trajectory& trajectory, double t) {
   const auto& s = trajectory.samples;
   if (s.empty() || t < s.front().timestamp || t > s.back().timestamp) return out;
   // First sample with timestamp >= t; t is inside the range so `hi` exists.
-  auto hi = std::lower_bound(s.begin(), s.end(), t, [](const StampedPose& p, double time) {
-    return p.timestamp < time;
-  });
+  auto hi = std::lower_bound(s.begin(), s.end(), t,
+                             [](const StampedPose& p, double time) { return p.timestamp < time; });
   auto lo = hi;
   if (hi->timestamp > t) lo = hi - 1;
   for (const auto* p : {&*lo, &*hi}) {

@@ -15,8 +15,8 @@ namespace strux::io {
 /// One trajectory sample. `finite` is false when the line held NaN/inf or a zero quaternion;
 /// such samples are kept so that frames interpolated from them can be reported as bad.
 struct StampedPose {
-  double timestamp = 0.0;                                  ///< Seconds.
-  Eigen::Vector3d t_world_camera = Eigen::Vector3d::Zero();  ///< Translation, metres.
+  double timestamp = 0.0;                                              ///< Seconds.
+  Eigen::Vector3d t_world_camera = Eigen::Vector3d::Zero();            ///< Translation, metres.
   Eigen::Quaterniond q_world_camera = Eigen::Quaterniond::Identity();  ///< Unit rotation.
   bool finite = true;  ///< All values finite and the quaternion non-zero.
   int line = 0;        ///< 1-based line number in the file.
@@ -24,7 +24,7 @@ struct StampedPose {
 
 /// A trajectory read from a file, samples sorted by timestamp.
 struct Trajectory {
-  std::string path;                 ///< File it was read from.
+  std::string path;                  ///< File it was read from.
   std::vector<StampedPose> samples;  ///< Sorted by timestamp.
 };
 

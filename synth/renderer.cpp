@@ -197,10 +197,17 @@ inline float NoiseAt(const std::vector<float>& tex, float x, float y) {
   return (r0[ix] * (1 - tx) + r0[ix1] * tx) * (1 - ty) + (r1[ix] * (1 - tx) + r1[ix1] * tx) * ty;
 }
 
+/// sin(x) to ~1e-3 (parabolic approximation after range reduction); textures only.
+inline float FastSin(float x) {
+  constexpr float kInv2Pi = 0.15915494f;
+  x -= 6.2831853f * std::floor(x * kInv2Pi + 0.5f);  // [-pi, pi]
+  const float y = 1.2732395f * x - 0.40528473f * x * std::abs(x);
+  return 0.225f * (y * std::abs(y) - y) + y;
+}
+
 }  // namespace
 
-RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera,
-                               uint64_t frame_seed) const {
+RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera, uint64_t frame_seed) {
   const RenderConfig& c = config_;
   const int W = c.width, H = c.height;
   const size_t N = static_cast<size_t>(W) * H;
@@ -297,7 +304,8 @@ RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera,
   out.instance = Image<uint16_t>(W, H, 1, 0);
   out.color_instance = Image<uint16_t>(W, H, 1, 0);
   if (c.render_color) out.color = ColorImage(W, H, 3, 0);
-  std::vector<int> hit_fs(N, -1);
+  std::vector<int>& hit_fs = hit_scratch_;  // reused: no page faults per frame
+  hit_fs.assign(N, -1);
 
   // 2. Primary rays through the pixel centres: colour and the per-pixel visible surface.
   for (int ty = 0; ty < tiles_y; ++ty) {
@@ -341,7 +349,7 @@ RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera,
               case Material::kWood: {
                 const float plank = std::floor(h.q / 0.14f);
                 const float fq = h.q / 0.14f - plank;
-                const float g = std::sin(su * 22.f + 7.f * NoiseAt(noise_tex_, su * 12.f, sq * 60.f + plank * 17.f));
+                const float g = FastSin(su * 22.f + 7.f * NoiseAt(noise_tex_, su * 12.f, sq * 60.f + plank * 17.f));
                 k = 0.78f + 0.10f * g +
                     0.18f * Uniform16(Hash64(static_cast<uint64_t>(static_cast<int64_t>(plank)) ^ sd.tex_seed));
                 if (fq < 0.03f) k *= 0.6f;
@@ -431,7 +439,7 @@ RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera,
         }
       }
       if (z < nz.min_depth_m || z > nz.max_depth_m) continue;
-      const long raw = std::lround(z * c.depth_scale);
+      const long raw = static_cast<long>(z * c.depth_scale + 0.5);  // z > 0: round half up
       if (raw <= 0 || raw >= 65535) continue;
       out.depth.raw.data[idx] = static_cast<uint16_t>(raw);
       out.label.data[idx] = sd.nyu;

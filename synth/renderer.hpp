@@ -105,7 +105,8 @@ struct RenderedFrame {
                                    ///< no dropouts); 0 where the ray hits nothing.
 };
 
-/// Ray-casting renderer for one scene. Thread-compatible: Render is const.
+/// Ray-casting renderer for one scene. Keeps scratch buffers between frames, so use one instance
+/// per thread.
 class Renderer {
  public:
   /// Copies what it needs from `scene`; validates `config`.
@@ -116,7 +117,7 @@ class Renderer {
 
   /// Renders the view from camera-to-world pose `T_world_camera` (metres). `frame_seed` drives
   /// the depth noise and colour sensor noise: the same seed and pose give the same bytes.
-  RenderedFrame Render(const Eigen::Isometry3d& T_world_camera, uint64_t frame_seed) const;
+  RenderedFrame Render(const Eigen::Isometry3d& T_world_camera, uint64_t frame_seed);
 
   /// The configuration in use.
   const RenderConfig& config() const { return config_; }
@@ -129,6 +130,7 @@ class Renderer {
   std::vector<float> noise_tex_;   ///< Tileable value-noise texture, kNoiseSize^2 in [0, 1].
   std::vector<float> gauss_table_; ///< Standard normal variates for hashing.
   Eigen::Vector3d light_world_;
+  std::vector<int> hit_scratch_;   ///< Per-pixel hit of the primary rays (reused per frame).
 };
 
 }  // namespace strux::synth

@@ -64,7 +64,7 @@ SynthSummary WriteSynthSequence(const SceneDescription& desc, const SynthConfig&
   const SceneModel scene = BuildScene(desc);
   const Trajectory traj = GenerateTrajectory(scene, config.trajectory, config.seed);
   const auto odo = SimulateOdometry(traj.T_world_camera, config.odometry, config.seed);
-  const Renderer renderer(scene, config.render);
+  Renderer renderer(scene, config.render);
   const SegNoiseParams seg = SegNoiseParamsFor(config.seg_noise);
 
   std::error_code ec;

@@ -346,7 +346,7 @@ Trajectory GenerateTrajectory(const SceneModel& scene, const TrajectoryConfig& c
       for (double off : {0.0, 20.0, -20.0, 40.0, -40.0, 60.0, -60.0, 90.0, -90.0, 135.0, -135.0}) {
         const double y = want + off * kDeg;
         const double free = FreeDistance(scene, xy[i], Vector2d(std::cos(y), std::sin(y)), z[i]);
-        if (free >= 1.2) {
+        if (free >= 1.8) {
           best = y;
           break;
         }

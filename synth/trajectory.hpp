@@ -6,7 +6,7 @@
 /// Path: waypoints (the description's, else a tour of the rooms through their doors with
 /// random free points per room), a centripetal Catmull-Rom spline through them, resampled at a
 /// slowly varying walking speed. View: the walking direction plus a slow yaw sweep, turned
-/// away from walls closer than 1.2 m so that the camera looks at walls across the room, a
+/// away from walls closer than 1.8 m so that the camera looks at walls across the room, a
 /// slightly downward pitch, and a small high-frequency shake. Every pose keeps `clearance_m`
 /// from walls and furniture (checked; otherwise another random tour is tried).
 

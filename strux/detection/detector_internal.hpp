@@ -28,6 +28,8 @@ struct OrganizedScratch {
   std::vector<float> cell_cov;     ///< 6 per cell (xx, xy, xz, yy, yz, zz).
   std::vector<float> cell_mse;     ///< Own-fit mean squared residual per cell, m^2.
   std::vector<float> cell_sigma;   ///< sigma(z) at the cell's mean depth, metres.
+  std::vector<float> smooth_normal;  ///< 3 per cell: 3x3-neighbourhood normal.
+  std::vector<float> seed_score;   ///< Seed priority (lower first).
   std::vector<int32_t> order;      ///< Planar cells sorted by MSE.
   std::vector<int32_t> queue;      ///< BFS queue of cells.
   std::vector<uint8_t> refined;    ///< Cell went through pixel-level refinement.
@@ -45,6 +47,8 @@ struct RansacScratch {
   std::vector<int32_t> stamp;           ///< Per point: round in which it was an inlier.
   std::vector<int32_t> visited;         ///< Per point: round in which BFS visited it.
   std::vector<int32_t> queue;           ///< BFS queue.
+  std::vector<int32_t> piece;           ///< Per point: connected piece within its round.
+  std::vector<int32_t> piece_sizes;     ///< Points per piece of the current round.
   std::vector<float> sx, sy, sz;        ///< Scoring subset (SoA).
   std::vector<int64_t> voxel_keys;      ///< Voxel keys (voxel down-sampling).
   std::vector<int32_t> voxel_order;     ///< Sort order of voxel keys.

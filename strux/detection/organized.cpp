@@ -36,6 +36,42 @@ PlaneStats ToStats(const CellSums& c) {
   return s;
 }
 
+/// Mean, normal (toward the camera) and own-fit MSE of float sums; false for < 3 points.
+/// `cov6` (optional) receives the covariance (xx, xy, xz, yy, yz, zz).
+bool FitSums(const CellSums& cc, Eigen::Vector3f* mean, Eigen::Vector3f* normal, float* mse,
+             float* cov6, float* lambda1 = nullptr) {
+  if (cc.n < 3.0f) return false;
+  const float inv = 1.0f / cc.n;
+  const Eigen::Vector3f m(cc.sx * inv, cc.sy * inv, cc.sz * inv);
+  Eigen::Matrix3f cov;
+  cov(0, 0) = cc.sxx * inv - m.x() * m.x();
+  cov(0, 1) = cc.sxy * inv - m.x() * m.y();
+  cov(0, 2) = cc.sxz * inv - m.x() * m.z();
+  cov(1, 1) = cc.syy * inv - m.y() * m.y();
+  cov(1, 2) = cc.syz * inv - m.y() * m.z();
+  cov(2, 2) = cc.szz * inv - m.z() * m.z();
+  cov(1, 0) = cov(0, 1);
+  cov(2, 0) = cov(0, 2);
+  cov(2, 1) = cov(1, 2);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> es;
+  es.computeDirect(cov);
+  *mse = std::max(0.0f, es.eigenvalues()(0));
+  if (lambda1) *lambda1 = es.eigenvalues()(1);
+  Eigen::Vector3f nrm = es.eigenvectors().col(0);
+  if (nrm.dot(m) > 0.0f) nrm = -nrm;  // toward the camera
+  *normal = nrm;
+  *mean = m;
+  if (cov6) {
+    cov6[0] = cov(0, 0);
+    cov6[1] = cov(0, 1);
+    cov6[2] = cov(0, 2);
+    cov6[3] = cov(1, 1);
+    cov6[4] = cov(1, 2);
+    cov6[5] = cov(2, 2);
+  }
+  return true;
+}
+
 /// A plane in the working form of region growing (float, camera frame).
 struct WorkPlane {
   Eigen::Vector3f n = Eigen::Vector3f::UnitZ();
@@ -165,31 +201,11 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
       const int cols = std::min(sw, (gx + 1) * cs) - gx * cs;
       const CellSums& cc = s.sums[c];
       if (cc.n < 3.0f || cc.n < static_cast<float>(cfg.min_valid_fraction * rows * cols)) continue;
-      const float inv = 1.0f / cc.n;
-      const Eigen::Vector3f m(cc.sx * inv, cc.sy * inv, cc.sz * inv);
-      Eigen::Matrix3f cov;
-      cov(0, 0) = cc.sxx * inv - m.x() * m.x();
-      cov(0, 1) = cc.sxy * inv - m.x() * m.y();
-      cov(0, 2) = cc.sxz * inv - m.x() * m.z();
-      cov(1, 1) = cc.syy * inv - m.y() * m.y();
-      cov(1, 2) = cc.syz * inv - m.y() * m.z();
-      cov(2, 2) = cc.szz * inv - m.z() * m.z();
-      cov(1, 0) = cov(0, 1);
-      cov(2, 0) = cov(0, 2);
-      cov(2, 1) = cov(1, 2);
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> es;
-      es.computeDirect(cov);
-      const float mse = std::max(0.0f, es.eigenvalues()(0));
-      const float sigma = noise.Sigma(m.z());
+      Eigen::Vector3f m, nrm;
+      float mse = 0.0f, lambda1 = 0.0f;
       float* cv = &s.cell_cov[6 * static_cast<size_t>(c)];
-      cv[0] = cov(0, 0);
-      cv[1] = cov(0, 1);
-      cv[2] = cov(0, 2);
-      cv[3] = cov(1, 1);
-      cv[4] = cov(1, 2);
-      cv[5] = cov(2, 2);
-      Eigen::Vector3f nrm = es.eigenvectors().col(0);
-      if (nrm.dot(m) > 0.0f) nrm = -nrm;  // toward the camera
+      if (!FitSums(cc, &m, &nrm, &mse, cv, &lambda1)) continue;
+      const float sigma = noise.Sigma(m.z());
       s.cell_normal[3 * c] = nrm.x();
       s.cell_normal[3 * c + 1] = nrm.y();
       s.cell_normal[3 * c + 2] = nrm.z();
@@ -199,14 +215,64 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
       s.cell_mse[c] = mse;
       s.cell_sigma[c] = sigma;
       // A degenerate cell (points along a line) has a second eigenvalue as small as the first.
-      if (mse < planarity2 * sigma * sigma && es.eigenvalues()(1) > mse) {
+      if (mse < planarity2 * sigma * sigma && lambda1 > mse) {
         s.planar[c] = 1;
         s.order.push_back(c);
       }
     }
   }
+  // Neighbourhood-smoothed normals: a single cell of a far surface holds few points, and Kinect
+  // disparity quantization makes it step-like, so its own normal can be tens of degrees off.
+  // The fit of the planar cells of its 3x3 block (when that block is itself planar) replaces it
+  // for the seed choice and the angle test; its MSE ranks the seeds.
+  s.seed_score.resize(ncells);
+  if (cfg.smooth_normals) {
+    s.smooth_normal.resize(3 * static_cast<size_t>(ncells));
+    for (const int32_t c : s.order) {
+      const int gx = c % gw, gy = c / gw;
+      CellSums acc{0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+      int members = 0;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = gx + dx, y = gy + dy;
+          if (x < 0 || y < 0 || x >= gw || y >= gh || !s.planar[y * gw + x]) continue;
+          const CellSums& q = s.sums[y * gw + x];
+          acc.n += q.n;
+          acc.sx += q.sx;
+          acc.sy += q.sy;
+          acc.sz += q.sz;
+          acc.sxx += q.sxx;
+          acc.sxy += q.sxy;
+          acc.sxz += q.sxz;
+          acc.syy += q.syy;
+          acc.syz += q.syz;
+          acc.szz += q.szz;
+          ++members;
+        }
+      }
+      float* sn = &s.smooth_normal[3 * static_cast<size_t>(c)];
+      sn[0] = s.cell_normal[3 * c];
+      sn[1] = s.cell_normal[3 * c + 1];
+      sn[2] = s.cell_normal[3 * c + 2];
+      s.seed_score[c] = 4.0f * s.cell_mse[c] + 1.0f;  // isolated cells seed last
+      if (members < 3) continue;
+      Eigen::Vector3f m;
+      float mse = 0.0f;
+      Eigen::Vector3f nrm;
+      if (!FitSums(acc, &m, &nrm, &mse, nullptr)) continue;
+      const float sigma = noise.Sigma(m.z());
+      if (mse >= planarity2 * sigma * sigma) continue;
+      sn[0] = nrm.x();
+      sn[1] = nrm.y();
+      sn[2] = nrm.z();
+      s.seed_score[c] = mse / (sigma * sigma) / static_cast<float>(members);
+    }
+  } else {
+    s.smooth_normal = s.cell_normal;
+    for (const int32_t c : s.order) s.seed_score[c] = s.cell_mse[c];
+  }
   std::sort(s.order.begin(), s.order.end(), [&](int32_t a, int32_t b) {
-    return s.cell_mse[a] < s.cell_mse[b] || (s.cell_mse[a] == s.cell_mse[b] && a < b);
+    return s.seed_score[a] < s.seed_score[b] || (s.seed_score[a] == s.seed_score[b] && a < b);
   });
 
 #ifdef STRUX_DETECTION_DEBUG
@@ -236,8 +302,8 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
     regions.emplace_back();
     Region& R = regions.back();
     R.stats = ToStats(s.sums[seed]);
-    R.plane.n = Eigen::Vector3f(s.cell_normal[3 * seed], s.cell_normal[3 * seed + 1],
-                                s.cell_normal[3 * seed + 2]);
+    R.plane.n = Eigen::Vector3f(s.smooth_normal[3 * seed], s.smooth_normal[3 * seed + 1],
+                                s.smooth_normal[3 * seed + 2]);
     R.plane.d = -R.plane.n.dot(Eigen::Vector3f(s.cell_mean[3 * seed], s.cell_mean[3 * seed + 1],
                                                s.cell_mean[3 * seed + 2]));
     R.count_at_fit = R.stats.count;
@@ -252,9 +318,9 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
                          cy + 1 < gh ? c + gw : -1};
       for (const int q : nb) {
         if (q < 0 || !s.planar[q] || s.label[q] >= 0) continue;
-        const float cosang = R.plane.n.x() * s.cell_normal[3 * q] +
-                             R.plane.n.y() * s.cell_normal[3 * q + 1] +
-                             R.plane.n.z() * s.cell_normal[3 * q + 2];
+        const float cosang = R.plane.n.x() * s.smooth_normal[3 * q] +
+                             R.plane.n.y() * s.smooth_normal[3 * q + 1] +
+                             R.plane.n.z() * s.smooth_normal[3 * q + 2];
         if (cosang < cos_merge) continue;
         const float tol = merge_off + merge_k * s.cell_sigma[q];
         if (cell_ms_dist(q, R.plane) > tol * tol) continue;
@@ -393,6 +459,39 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
     apply_merges();
   }
 
+  // ---- 4b. Regrowth: with the regions' planes now fitted on many cells, unassigned planar
+  // cells next to a region join it when their points lie within the noise of its plane (their
+  // own normals, unreliable far away, only need to be within twice the merge angle). ----
+  if (cfg.regrow && !regions.empty()) {
+    const float cos_regrow = static_cast<float>(std::cos(std::min(89.0, 2.0 * cfg.merge_angle_deg) * M_PI / 180.0));
+    for (int r = 0; r < static_cast<int>(regions.size()); ++r) {
+      Region& R = regions[r];
+      if (!R.alive) continue;
+      s.queue.assign(R.cells.begin(), R.cells.end());
+      const size_t before = R.cells.size();
+      for (size_t qi = 0; qi < s.queue.size(); ++qi) {
+        const int c = s.queue[qi];
+        const int cx = c % gw, cy = c / gw;
+        const int nb[4] = {cx > 0 ? c - 1 : -1, cx + 1 < gw ? c + 1 : -1, cy > 0 ? c - gw : -1,
+                           cy + 1 < gh ? c + gw : -1};
+        for (const int q : nb) {
+          if (q < 0 || !s.planar[q] || s.label[q] >= 0) continue;
+          const float cosang = R.plane.n.x() * s.cell_normal[3 * q] +
+                               R.plane.n.y() * s.cell_normal[3 * q + 1] +
+                               R.plane.n.z() * s.cell_normal[3 * q + 2];
+          if (cosang < cos_regrow) continue;
+          const float tol = merge_off + merge_k * s.cell_sigma[q];
+          if (cell_ms_dist(q, R.plane) > tol * tol) continue;
+          s.label[q] = r;
+          R.cells.push_back(q);
+          R.stats.Merge(ToStats(s.sums[q]));
+          s.queue.push_back(q);
+        }
+      }
+      if (R.cells.size() != before) FitWork(R.stats, &R.plane);
+    }
+  }
+
 #ifdef STRUX_DETECTION_DEBUG2
   STRUX_DETECTION_DEBUG2(s);
 #endif
@@ -445,6 +544,65 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
             regions[best].stats.Add(p.cast<double>());
             lrow[i] = best;
           }
+        }
+      }
+    }
+  }
+
+  // ---- 5b. Plane completion: every still unclaimed pixel joins the closest reportable plane
+  // within complete_sigma_factor * sigma(z). A floor seen in pieces (between chair legs,
+  // through chair backs) or a wall behind clutter then gets all its pixels and a fit over its
+  // whole visible extent, which matters on real sensors whose depth is distorted toward the
+  // image borders. ----
+  if (cfg.complete_planes) {
+    std::vector<int> cand;
+    for (int r = 0; r < static_cast<int>(regions.size()); ++r) {
+      if (regions[r].alive && regions[r].stats.count >= cfg.min_inliers) cand.push_back(r);
+    }
+    std::sort(cand.begin(), cand.end(), [&](int a, int b) {
+      return regions[a].stats.count > regions[b].stats.count ||
+             (regions[a].stats.count == regions[b].stats.count && a < b);
+    });
+    if (cand.size() > 32) cand.resize(32);
+    std::vector<float> pn(4 * cand.size());
+    for (size_t k = 0; k < cand.size(); ++k) {
+      FitWork(regions[cand[k]].stats, &regions[cand[k]].plane);
+      const WorkPlane& P = regions[cand[k]].plane;
+      pn[4 * k] = P.n.x();
+      pn[4 * k + 1] = P.n.y();
+      pn[4 * k + 2] = P.n.z();
+      pn[4 * k + 3] = P.d;
+    }
+    const float complete_k = static_cast<float>(cfg.complete_sigma_factor);
+    const int ncand = static_cast<int>(cand.size());
+    for (int c = 0; c < ncells && ncand > 0; ++c) {
+      if (s.label[c] >= 0 || s.sums[c].n < 1.0f) continue;
+      const bool was_refined = s.refined[c] != 0;
+      s.refined[c] = 1;
+      const int gx = c % gw, gy = c / gw;
+      const int i0 = gx * cs, i1 = std::min(sw, i0 + cs);
+      const int j0 = gy * cs, j1 = std::min(sh, j0 + cs);
+      for (int j = j0; j < j1; ++j) {
+        const float yf = static_cast<float>((j * st - camera.cy) / camera.fy);
+        const float* zrow = s.z.data() + static_cast<size_t>(j) * sw;
+        int32_t* lrow = s.pixel_region.data() + static_cast<size_t>(j) * sw;
+        for (int i = i0; i < i1; ++i) {
+          if (!was_refined) lrow[i] = -1;
+          const float z = zrow[i];
+          if (z <= 0.0f || lrow[i] >= 0) continue;
+          const float x = s.x_of_col[i] * z, y = yf * z;
+          float best_d = complete_k * noise.Sigma(z);
+          int best = -1;
+          for (int k = 0; k < ncand; ++k) {
+            const float dist = std::abs(pn[4 * k] * x + pn[4 * k + 1] * y + pn[4 * k + 2] * z + pn[4 * k + 3]);
+            if (dist < best_d) {
+              best_d = dist;
+              best = k;
+            }
+          }
+          if (best < 0) continue;
+          regions[cand[best]].stats.Add(Eigen::Vector3d(x, y, z));
+          lrow[i] = cand[best];
         }
       }
     }

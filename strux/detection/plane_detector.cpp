@@ -56,6 +56,8 @@ void OrganizedConfig::Validate() const {
           "organized.region_merge_offset_m", "must be >= 0");
   Require(Finite(refine_sigma_factor) && refine_sigma_factor > 0.0,
           "organized.refine_sigma_factor", "must be > 0");
+  Require(Finite(complete_sigma_factor) && complete_sigma_factor > 0.0,
+          "organized.complete_sigma_factor", "must be > 0");
   Require(min_region_cells >= 1, "organized.min_region_cells", "must be >= 1");
   Require(min_inliers >= 3, "organized.min_inliers", "must be >= 3");
 }

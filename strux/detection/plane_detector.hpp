@@ -71,17 +71,23 @@ struct OrganizedConfig {
   double noise_b_per_m = 0.0019;
   /// Depth where sigma(z) is minimal, metres.
   double noise_z0_m = 0.4;
+  /// Use the 3x3-neighbourhood fit of planar cells as a cell's normal for seeding and the angle
+  /// test (far cells hold few, quantized points).
+  bool smooth_normals = false;
   /// Region growing: maximum angle between a cell's normal and the region's normal, degrees.
-  double merge_angle_deg = 20.0;
+  double merge_angle_deg = 25.0;
   /// Region growing: a cell's RMS distance to the region plane must be below
   /// merge_offset_m + merge_sigma_factor * sigma(z).
   double merge_offset_m = 0.005;
   /// Region growing: noise multiple in the cell-to-region distance tolerance.
   double merge_sigma_factor = 2.5;
+  /// After merging, grow every region once more into unassigned planar cells using its refined
+  /// plane (recovers far cells whose own normals are too noisy for the first growth).
+  bool regrow = true;
   /// Region merging: maximum angle between two adjacent regions on the same plane, degrees.
-  double region_merge_angle_deg = 4.0;
+  double region_merge_angle_deg = 8.0;
   /// Region merging: maximum centroid-to-other-plane distance of two adjacent regions, metres.
-  double region_merge_offset_m = 0.03;
+  double region_merge_offset_m = 0.04;
   /// Region merging: also merge same-plane regions separated only by occluders in front of the
   /// plane (e.g. the floor seen on both sides of a chair).
   bool region_merge_occluded = true;
@@ -89,6 +95,11 @@ struct OrganizedConfig {
   bool refine_boundaries = true;
   /// Refinement: a pixel joins an adjacent plane when within refine_sigma_factor * sigma(z).
   double refine_sigma_factor = 3.0;
+  /// Plane completion: unclaimed pixels join the closest reported plane within
+  /// complete_sigma_factor * sigma(z) (planes seen in pieces get their whole extent).
+  bool complete_planes = true;
+  /// Plane completion: noise multiple of the pixel-to-plane tolerance.
+  double complete_sigma_factor = 2.0;
   /// Regions with fewer planar cells than this are dropped before refinement.
   int min_region_cells = 3;
   /// A reported plane has at least this many inlier points (sampled pixels, so it scales with
@@ -105,14 +116,18 @@ struct OrganizedConfig {
     v("noise_a_m", self.noise_a_m);
     v("noise_b_per_m", self.noise_b_per_m);
     v("noise_z0_m", self.noise_z0_m);
+    v("smooth_normals", self.smooth_normals);
     v("merge_angle_deg", self.merge_angle_deg);
     v("merge_offset_m", self.merge_offset_m);
     v("merge_sigma_factor", self.merge_sigma_factor);
+    v("regrow", self.regrow);
     v("region_merge_angle_deg", self.region_merge_angle_deg);
     v("region_merge_offset_m", self.region_merge_offset_m);
     v("region_merge_occluded", self.region_merge_occluded);
     v("refine_boundaries", self.refine_boundaries);
     v("refine_sigma_factor", self.refine_sigma_factor);
+    v("complete_planes", self.complete_planes);
+    v("complete_sigma_factor", self.complete_sigma_factor);
     v("min_region_cells", self.min_region_cells);
     v("min_inliers", self.min_inliers);
   }
@@ -135,7 +150,7 @@ struct RansacConfig {
   /// Split each plane's inliers into connected pieces on the sampled image grid.
   bool split_connected = true;
   /// Connectivity: neighbours on the sampled grid within this many grid steps are adjacent.
-  int connectivity_radius = 2;
+  int connectivity_radius = 1;
   /// Connectivity: adjacent inliers farther apart than this in 3D are not connected, metres.
   double connectivity_max_gap_m = 0.10;
   /// Seed of the deterministic random generator (same seed and input -> same planes).

@@ -176,8 +176,7 @@ TEST_F(DetectCommand, BadFrameIsWarnedAndSkipped) {
   EXPECT_NE(r.err.find(bad), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("cannot decode"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("5 frames processed, 1 skipped"), std::string::npos) << r.out;
-  EXPECT_EQ(FrameIndices(ReadJsonl(out_ + "/planes.jsonl")),
-            (std::vector<size_t>{0, 1, 3, 4, 5}));
+  EXPECT_EQ(FrameIndices(ReadJsonl(out_ + "/planes.jsonl")), (std::vector<size_t>{0, 1, 3, 4, 5}));
 }
 
 TEST_F(DetectCommand, WrongDepthScaleIsReportedPerFrame) {
@@ -228,10 +227,9 @@ TEST_F(DetectCommand, ConfigFileErrorsAndDetectorSection) {
   WriteText(cfg, "detector:\n  preprocess: {stride: 3}\n");
   r = RunStrux(tmp_, Base() + " --config " + cfg);
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find(cfg + ": key 'detector.preprocess.stride': unknown key"),
-            std::string::npos)
+  EXPECT_NE(r.err.find(cfg + ": key 'detector.preprocess.stride': unknown key"), std::string::npos)
       << r.err;
-  r = RunStrux(tmp_, Base() + " --intrinsics 1,2,3");
+  r = RunStrux(tmp_, "detect --dataset tum:" + seq_ + " --intrinsics 1,2,3 --out " + out_);
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("fx,fy,cx,cy"), std::string::npos) << r.err;
 }

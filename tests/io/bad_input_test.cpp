@@ -92,8 +92,8 @@ TEST_F(TumBadFrame, EmptyColourFile) {
 }
 
 TEST_F(TumBadFrame, EightBitDepth) {
-  WriteImage(DepthPath(dir_, 1), cv::Mat(strux::testing::kH, strux::testing::kW, CV_8UC1,
-                                         cv::Scalar(100)));
+  WriteImage(DepthPath(dir_, 1),
+             cv::Mat(strux::testing::kH, strux::testing::kW, CV_8UC1, cv::Scalar(100)));
   ExpectFrame1Bad(DepthPath(dir_, 1), "must be 16-bit single-channel, got 8-bit 1-channel");
 }
 
@@ -119,8 +119,8 @@ TEST_F(TumBadFrame, AllZeroDepth) {
 }
 
 TEST_F(TumBadFrame, AllInvalid65535Depth) {
-  WriteImage(DepthPath(dir_, 1), cv::Mat(strux::testing::kH, strux::testing::kW, CV_16UC1,
-                                         cv::Scalar(65535)));
+  WriteImage(DepthPath(dir_, 1),
+             cv::Mat(strux::testing::kH, strux::testing::kW, CV_16UC1, cv::Scalar(65535)));
   ExpectFrame1Bad(DepthPath(dir_, 1), "no valid pixels");
 }
 
@@ -269,8 +269,7 @@ TEST(SevenScenesBadFrame, NonFiniteAndMalformedPoses) {
   EXPECT_NO_THROW(ds->Read(0));
   ExpectError<BadFrameError>([&] { ds->Read(1); }, dir + "/frame-000151.pose.txt",
                              "pose has non-finite values");
-  ExpectError<BadFrameError>([&] { ds->Read(2); }, dir + "/frame-000152.pose.txt",
-                             "16 numbers");
+  ExpectError<BadFrameError>([&] { ds->Read(2); }, dir + "/frame-000152.pose.txt", "16 numbers");
   WriteText(dir + "/frame-000152.pose.txt", "2 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n");
   ExpectError<BadFrameError>([&] { ds->Read(2); }, dir + "/frame-000152.pose.txt",
                              "not a rigid transform");

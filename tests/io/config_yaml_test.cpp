@@ -1,11 +1,12 @@
 // YAML config I/O over the VisitFields convention: round trips and every error path.
+#include "io/config_yaml.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 #include <vector>
 
-#include "io/config_yaml.hpp"
 #include "strux/detection/plane_detector.hpp"
 #include "tests/io/fixtures.hpp"
 
@@ -70,11 +71,11 @@ struct EnumNames<io::test_cfg::Mode> {
 namespace strux::io {
 namespace {
 
+using strux::testing::TempDir;
+using strux::testing::WriteText;
 using test_cfg::Inner;
 using test_cfg::Mode;
 using test_cfg::Outer;
-using strux::testing::TempDir;
-using strux::testing::WriteText;
 
 Outer NonDefaultOuter() {
   Outer c;
@@ -115,6 +116,7 @@ TEST(ConfigYaml, RoundTripsEveryFieldType) {
   EXPECT_NE(text.find("mode: accurate"), std::string::npos) << text;
   EXPECT_NE(text.find("tolerance_m: 0.1\n"), std::string::npos) << text;
   EXPECT_NE(text.find("enabled: false"), std::string::npos) << text;
+  EXPECT_NE(text.find("gain: 0.1\n"), std::string::npos) << text;  // float in float precision
   // And again through a file.
   TempDir tmp;
   const std::string path = tmp.str() + "/c.yaml";
@@ -207,6 +209,10 @@ TEST(ConfigYaml, SectionOfALargerConfig) {
     EXPECT_NE(std::string(e.what()).find("key 'detector.inner.max_cnt'"), std::string::npos)
         << e.what();
   }
+  // ConfigToYaml with a section writes what LoadConfigYaml with that section reads.
+  Outer c2 = NonDefaultOuter();
+  WriteText(path, ConfigToYaml(c2, "detector"));
+  ExpectEqual(c2, LoadConfigYaml<Outer>(path, "detector"));
   // Without the section key the top level is the config itself.
   WriteText(path, "budget: 8\n");
   EXPECT_EQ(LoadConfigYaml<Outer>(path, "detector").budget, 8u);

@@ -1,10 +1,11 @@
 // Dataset readers on fixture sequences written by the tests (TUM, ICL, ScanNet, 7-Scenes).
+#include "io/dataset.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 
-#include "io/dataset.hpp"
 #include "io/trajectory.hpp"
 #include "tests/io/fixtures.hpp"
 
@@ -79,15 +80,17 @@ TEST(TumDataset, UsesAssociationsFileInEitherColumnOrder) {
   const std::string dir = tmp.Sub("seq");
   strux::testing::WriteTumSequence(dir, {1.0, 1.1}, {1.0, 1.1});
   // associations.txt takes precedence over rgb.txt/depth.txt; it lists only the second frame.
-  WriteText(dir + "/associations.txt", "# rgb first\n1.100000 rgb/1.100000.png 1.100000 "
-                                       "depth/1.100000.png\n");
+  WriteText(dir + "/associations.txt",
+            "# rgb first\n1.100000 rgb/1.100000.png 1.100000 "
+            "depth/1.100000.png\n");
   auto ds = OpenDataset("tum:" + dir);
   ASSERT_EQ(ds->size(), 1u);
   EXPECT_EQ(ds->Read(0).depth_name, "1.100000.png");
   EXPECT_EQ(ds->Read(0).depth.raw.at(0, 0), 5500);  // depth frame 1
   // ICL-NUIM style: depth first.
-  WriteText(dir + "/associations.txt", "1.000000 depth/1.000000.png 1.000000 rgb/1.000000.png\n"
-                                       "1.100000 depth/1.100000.png 1.100000 rgb/1.100000.png\n");
+  WriteText(dir + "/associations.txt",
+            "1.000000 depth/1.000000.png 1.000000 rgb/1.000000.png\n"
+            "1.100000 depth/1.100000.png 1.100000 rgb/1.100000.png\n");
   ds = OpenDataset("icl:" + dir);
   ASSERT_EQ(ds->size(), 2u);
   const RgbdFrame f = ds->Read(1);
@@ -107,7 +110,8 @@ TEST(TumDataset, InterpolatesGroundTruthAtDepthTimes) {
   WriteText(dir + "/groundtruth.txt",
             "# timestamp tx ty tz qx qy qz qw\n"
             "0.9 0 0 0 0 0 0 1\n"
-            "1.5 1 2 3 0 0 " + std::to_string(s) + " " + std::to_string(s) + "\n");
+            "1.5 1 2 3 0 0 " +
+                std::to_string(s) + " " + std::to_string(s) + "\n");
   const auto ds = OpenDataset("tum:" + dir);
   ASSERT_EQ(ds->size(), 4u);
   EXPECT_FALSE(ds->Read(0).T_world_camera.has_value());  // 0.5 < 0.9: outside the GT range
@@ -273,8 +277,9 @@ TEST(ScanNetDataset, InvalidPoseIsABadFrame) {
   TempDir tmp;
   const std::string dir = tmp.Sub("scene");
   strux::testing::WriteScanNet(dir, {0, 1});
-  WriteText(dir + "/pose/1.txt", "-inf -inf -inf -inf\n-inf -inf -inf -inf\n"
-                                 "-inf -inf -inf -inf\n-inf -inf -inf -inf\n");
+  WriteText(dir + "/pose/1.txt",
+            "-inf -inf -inf -inf\n-inf -inf -inf -inf\n"
+            "-inf -inf -inf -inf\n-inf -inf -inf -inf\n");
   const auto ds = OpenDataset("scannet:" + dir);
   EXPECT_NO_THROW(ds->Read(0));
   try {

@@ -26,8 +26,8 @@ class TempDir {
   explicit TempDir(const std::string& tag = "io") {
     static int counter = 0;
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = "strux_" + tag + "_" + std::to_string(::getpid()) + "_" +
-                       std::to_string(counter++);
+    std::string name =
+        "strux_" + tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
     if (info != nullptr) name += std::string("_") + info->name();
     path_ = fs::temp_directory_path() / name;
     fs::remove_all(path_);
@@ -150,8 +150,7 @@ inline void WriteScanNet(const std::string& dir, const std::vector<int>& ids, in
     WriteImage(dir + "/depth/" + n + ".png", DepthMat(static_cast<uint16_t>(1000 + 100 * i)));
     WritePoseMatrix(dir + "/pose/" + n + ".txt", FixturePose(static_cast<int>(i)).matrix());
   }
-  WriteText(dir + "/intrinsic/intrinsic_depth.txt",
-            "50 0 31.5 0\n0 51 23.5 0\n0 0 1 0\n0 0 0 1\n");
+  WriteText(dir + "/intrinsic/intrinsic_depth.txt", "50 0 31.5 0\n0 51 23.5 0\n0 0 1 0\n0 0 0 1\n");
 }
 
 /// A 7-Scenes folder of `n` frames starting at number `first`: depth in mm

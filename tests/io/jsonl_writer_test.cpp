@@ -1,11 +1,12 @@
 // planes.jsonl records and the write-to-partial-then-rename protocol.
+#include "io/jsonl_writer.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
 
-#include "io/jsonl_writer.hpp"
 #include "tests/io/fixtures.hpp"
 
 namespace strux::io {
@@ -45,8 +46,8 @@ TEST(PlanesRecord, HasExactlyTheDocumentedFieldsInOrder) {
   ASSERT_EQ(j["planes"].size(), 2u);
   std::vector<std::string> pkeys;
   for (const auto& [k, v] : j["planes"][0].items()) pkeys.push_back(k);
-  EXPECT_EQ(pkeys, (std::vector<std::string>{"id", "normal", "d", "inliers", "centroid",
-                                             "rmse_m"}));
+  EXPECT_EQ(pkeys,
+            (std::vector<std::string>{"id", "normal", "d", "inliers", "centroid", "rmse_m"}));
   EXPECT_EQ(j["planes"][0]["inliers"], 4);
   EXPECT_EQ(j["planes"][1]["normal"].dump(), "[0.0,-1.0,0.0]");
   EXPECT_EQ(j["planes"][1]["d"].get<double>(), 1.2);

@@ -48,8 +48,7 @@ TEST(RealData, TumSingleFrame) {
   const std::string dir = tmp.Sub("tum_sample");
   fs::create_symlink(src + "/TUM_color.png", dir + "/TUM_color.png");
   fs::create_symlink(src + "/TUM_depth.png", dir + "/TUM_depth.png");
-  strux::testing::WriteText(dir + "/associations.txt",
-                            "0.0 TUM_color.png 0.0 TUM_depth.png\n");
+  strux::testing::WriteText(dir + "/associations.txt", "0.0 TUM_color.png 0.0 TUM_depth.png\n");
   const auto ds = OpenDataset("tum:" + dir);
   ASSERT_EQ(ds->size(), 1u);
   const RgbdFrame f = ds->Read(0);

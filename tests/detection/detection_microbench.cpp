@@ -1,0 +1,80 @@
+/// \file detection_microbench.cpp
+/// Google Benchmark of PlaneDetector::Detect, from the raw DepthImage to the final planes.
+/// Real frames: the 50 redkitchen frames (7-Scenes, 640x480), one frame per iteration, cycling.
+/// Analytic: a noisy 640x480 box-room frame. Run on one core for the per-frame figures:
+///   taskset -c 0 build-detection/bin/detection_microbench --benchmark_repetitions=5
+/// (the *_median rows are the median over repetitions of the mean time per frame).
+
+#include <benchmark/benchmark.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "strux/detection/plane_detector.hpp"
+#include "tests/common/analytic_scene.hpp"
+#include "tests/common/redkitchen.hpp"
+
+namespace {
+
+using strux::detection::Method;
+using strux::detection::PlaneDetector;
+using strux::detection::PlaneDetectorConfig;
+
+const std::optional<std::vector<strux::RgbdFrame>>& Frames() {
+  static const auto frames = strux::testing::LoadRedkitchen(
+      std::string(STRUX_SHARED_DATA_DIR) + "/redkitchen-150-199", /*load_color=*/false);
+  return frames;
+}
+
+void RunReal(benchmark::State& state, Method method, int stride) {
+  const auto& frames = Frames();
+  if (!frames) {
+    state.SkipWithError("redkitchen data absent");
+    return;
+  }
+  PlaneDetectorConfig cfg;
+  cfg.method = method;
+  cfg.preprocess.stride_px = stride;
+  PlaneDetector detector(cfg);
+  size_t i = 0, planes = 0;
+  for (auto _ : state) {
+    const auto& f = (*frames)[i++ % frames->size()];
+    auto res = detector.Detect(f.depth, f.camera);
+    planes += res.planes.size();
+    benchmark::DoNotOptimize(res);
+  }
+  state.counters["planes/frame"] =
+      benchmark::Counter(static_cast<double>(planes) / static_cast<double>(state.iterations()));
+}
+
+void RunAnalytic(benchmark::State& state, Method method) {
+  strux::testing::Scene scene = strux::testing::BoxRoom();
+  strux::testing::AddBox(scene, {1.8, 1.4, 0.0}, {3.2, 2.4, 0.75}, 7);
+  const strux::PinholeCamera cam;
+  const auto frame = strux::testing::Render(
+      scene, cam, strux::testing::LookAt({0.6, 0.5, 1.6}, {2.6, 2.0, 0.3}), true, 1);
+  PlaneDetectorConfig cfg;
+  cfg.method = method;
+  PlaneDetector detector(cfg);
+  for (auto _ : state) {
+    auto res = detector.Detect(frame.depth, cam);
+    benchmark::DoNotOptimize(res);
+  }
+}
+
+void BM_OrganizedRedkitchen(benchmark::State& s) { RunReal(s, Method::kOrganized, 2); }
+void BM_RansacRedkitchen(benchmark::State& s) { RunReal(s, Method::kRansac, 2); }
+void BM_RansacRedkitchenStride4(benchmark::State& s) { RunReal(s, Method::kRansac, 4); }
+void BM_OrganizedAnalytic(benchmark::State& s) { RunAnalytic(s, Method::kOrganized); }
+void BM_RansacAnalytic(benchmark::State& s) { RunAnalytic(s, Method::kRansac); }
+
+BENCHMARK(BM_OrganizedRedkitchen)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_RansacRedkitchen)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_RansacRedkitchenStride4)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_OrganizedAnalytic)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_RansacAnalytic)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();
