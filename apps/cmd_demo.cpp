@@ -1,9 +1,8 @@
 /// strux demo: renders a small synthetic apartment sequence, reads it back through the TUM
 /// reader, runs the pipeline stages that exist (today: the geometric estimator) and compares the
 /// result with the exact ground truth.
-#include <stdlib.h>
-
 #include <malloc.h>
+#include <stdlib.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -99,12 +98,12 @@ void RunDemo(const DemoOptions& o) {
   std::printf("strux demo: rendering %d frames at %.0f Hz of the '%s' preset (seed %llu) into %s\n",
               o.frames, o.rate_hz, o.preset.c_str(), static_cast<unsigned long long>(o.seed),
               dir.c_str());
-  const auto summary =
-      synth::WriteSynthSequence(synth::MakePreset(o.preset, o.seed), cfg, dir);
-  std::printf("  %zu surfaces, %zu building components, %zu rooms; render %.2f ms/frame "
-              "(median), sequence written in %.2f s\n",
-              summary.scene.surfaces.size(), summary.scene.components.size(),
-              summary.scene.rooms.size(), summary.median_render_ms, summary.total_s);
+  const auto summary = synth::WriteSynthSequence(synth::MakePreset(o.preset, o.seed), cfg, dir);
+  std::printf(
+      "  %zu surfaces, %zu building components, %zu rooms; render %.2f ms/frame "
+      "(median), sequence written in %.2f s\n",
+      summary.scene.surfaces.size(), summary.scene.components.size(), summary.scene.rooms.size(),
+      summary.median_render_ms, summary.total_s);
 
   // 2. Read it back as any TUM sequence and detect planes.
   const auto dataset = io::OpenDataset("tum:" + dir);
@@ -124,8 +123,8 @@ void RunDemo(const DemoOptions& o) {
     const RgbdFrame f = dataset->Read(i);
     const Eigen::Isometry3d T_world_camera =
         f.T_world_camera ? *f.T_world_camera : summary.trajectory.T_world_camera[i];
-    const auto instance = synth::ReadInstanceImage(
-        synth::GroundTruthImagePath(dir, "instance", f.color_name));
+    const auto instance =
+        synth::ReadInstanceImage(synth::GroundTruthImagePath(dir, "instance", f.color_name));
     const auto a = Clock::now();
     const auto det = detector.Detect(f.depth, f.camera);
     det_ms.push_back(Ms(a, Clock::now()));
@@ -142,15 +141,17 @@ void RunDemo(const DemoOptions& o) {
       size_t valid = 0;
       for (uint16_t r : f.depth.raw.data) valid += DepthImage::IsValid(r);
       std::printf("%5zu %7zu %5.0f%% %5d / %-3d %5d / %-3d %8.2f\n", i, det.planes.size(),
-                  100.0 * valid / std::max<size_t>(1, f.depth.raw.pixels()), fw.matched,
-                  fw.visible, ff.matched, ff.visible, det_ms.back());
+                  100.0 * valid / std::max<size_t>(1, f.depth.raw.pixels()), fw.matched, fw.visible,
+                  ff.matched, ff.visible, det_ms.back());
     }
   }
-  std::printf("\nvisible ground-truth components detected (normal within %.0f deg, offset within "
-              "%.0f cm, >= %d px):\n",
-              match_cfg.angle_tol_deg, 100 * match_cfg.offset_tol_m, match_cfg.min_pixels);
+  std::printf(
+      "\nvisible ground-truth components detected (normal within %.0f deg, offset within "
+      "%.0f cm, >= %d px):\n",
+      match_cfg.angle_tol_deg, 100 * match_cfg.offset_tol_m, match_cfg.min_pixels);
   std::printf("  walls   %4d / %-4d %s\n", walls.matched, walls.visible, walls.Percent().c_str());
-  std::printf("  floors  %4d / %-4d %s\n", floors.matched, floors.visible, floors.Percent().c_str());
+  std::printf("  floors  %4d / %-4d %s\n", floors.matched, floors.visible,
+              floors.Percent().c_str());
   Tally all{walls.visible + floors.visible, walls.matched + floors.matched};
   std::printf("  total   %4d / %-4d %s\n", all.matched, all.visible, all.Percent().c_str());
   std::printf("plane detection: median %.2f ms/frame; demo total %.2f s\n", Median(det_ms),

@@ -57,11 +57,12 @@ void RunSynth(const SynthOptions& o) {
     }
   };
   const auto s = synth::WriteSynthSequence(desc, cfg, o.out_dir, progress);
-  std::printf("wrote %zu frames of '%s' (seed %llu) to %s: %zu surfaces, %zu components, "
-              "%zu rooms; median render %.2f ms/frame, total %.2f s\n",
-              s.frames, desc.name.c_str(), static_cast<unsigned long long>(cfg.seed),
-              s.dir.c_str(), s.scene.surfaces.size(), s.scene.components.size(),
-              s.scene.rooms.size(), s.median_render_ms, s.total_s);
+  std::printf(
+      "wrote %zu frames of '%s' (seed %llu) to %s: %zu surfaces, %zu components, "
+      "%zu rooms; median render %.2f ms/frame, total %.2f s\n",
+      s.frames, desc.name.c_str(), static_cast<unsigned long long>(cfg.seed), s.dir.c_str(),
+      s.scene.surfaces.size(), s.scene.components.size(), s.scene.rooms.size(), s.median_render_ms,
+      s.total_s);
 }
 
 }  // namespace
@@ -89,9 +90,12 @@ void RegisterSynth(CLI::App& app) {
   cmd->add_flag("--list-presets", opts->list_presets, "Print the preset names and exit");
   cmd->add_option("--fx", opts->config.render.fx, "Focal length x, pixels")->capture_default_str();
   cmd->add_option("--fy", opts->config.render.fy, "Focal length y, pixels")->capture_default_str();
-  cmd->add_option("--cx", opts->config.render.cx, "Principal point x, pixels")->capture_default_str();
-  cmd->add_option("--cy", opts->config.render.cy, "Principal point y, pixels")->capture_default_str();
-  cmd->add_option("--width", opts->config.render.width, "Image width, pixels")->capture_default_str();
+  cmd->add_option("--cx", opts->config.render.cx, "Principal point x, pixels")
+      ->capture_default_str();
+  cmd->add_option("--cy", opts->config.render.cy, "Principal point y, pixels")
+      ->capture_default_str();
+  cmd->add_option("--width", opts->config.render.width, "Image width, pixels")
+      ->capture_default_str();
   cmd->add_option("--height", opts->config.render.height, "Image height, pixels")
       ->capture_default_str();
   cmd->add_option("--speed", opts->config.trajectory.speed_mps, "Walking speed, m/s")

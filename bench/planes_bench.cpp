@@ -42,6 +42,22 @@ constexpr size_t kMinVisiblePixels = 3000;
 constexpr double kHorizontalTolDeg = 10.0;
 constexpr double kMinHorizontalAreaM2 = 0.10;
 
+/// Valid pixels of `frame` within 3 cm of `floor_world` (the reference floor's visible area).
+size_t FloorPixels(const RgbdFrame& frame, const Plane& floor_world) {
+  const Plane floor_cam = floor_world.Transformed(frame.T_world_camera->inverse());
+  size_t n = 0;
+  for (int v = 0; v < frame.depth.height(); ++v) {
+    for (int u = 0; u < frame.depth.width(); ++u) {
+      const float z = frame.depth.MetresAt(static_cast<size_t>(v) * frame.depth.width() + u);
+      if (z > 0.0f &&
+          std::abs(floor_cam.SignedDistance(frame.camera.Backproject(u, v, z))) < 0.03) {
+        ++n;
+      }
+    }
+  }
+  return n;
+}
+
 double WallNow() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -275,7 +291,7 @@ std::vector<MethodStats> RunAll(MethodList& methods, const std::vector<BenchFram
       }
     }
     if (r == 0) {
-      for (size_t k = 0; k < methods.size(); ++k) first_pass[k] = stats[k].wall_ms;
+      for (size_t k = 0; k < methods.size(); ++k) first_pass[k] = stats[k].cpu_ms;
     }
   }
   std::cerr << "\n";
@@ -460,6 +476,13 @@ int RunPlanesBench(const PlanesBenchOptions& opt) {
       const Plane floor_world = testing::ReferenceFloorWorld(*real);
       std::vector<BenchFrame> frames;
       for (const auto& f : *real) frames.push_back({f.depth, f.camera, {}});
+      // How much of the reference floor each frame shows: an upper bound for "true floor".
+      std::vector<size_t> floor_pixels;
+      int floor_visible = 0;
+      for (const auto& f : *real) {
+        floor_pixels.push_back(FloorPixels(f, floor_world));
+        floor_visible += floor_pixels.back() >= kMinVisiblePixels ? 1 : 0;
+      }
       const auto stats = RunAll(methods, frames, opt.repeats, "real",
                                 [&](const MethodOutput& out, size_t f, MethodStats& s) {
                                   ScoreReal(out, (*real)[f], floor_world, up, s);
@@ -469,7 +492,12 @@ int RunPlanesBench(const PlanesBenchOptions& opt) {
         std::ofstream fc(opt.frames_csv_path);
         if (!fc) throw std::runtime_error(opt.frames_csv_path + ": cannot write");
         fc << "method,frame,planes,floor_found,floor_angle_deg,floor_dd_cm,lowest_is_floor,"
-              "lowest_angle_deg,lowest_dd_cm,lowest_height_m\n";
+              "lowest_angle_deg,lowest_dd_cm,lowest_height_m,floor_pixels\n";
+        fc << "\"reference floor\"";
+        for (size_t f = 0; f < frames.size(); ++f) {
+          fc << (f ? "\"reference floor\"," : ",") << (*real)[f].depth_name << ",,,,,,,,"
+             << floor_pixels[f] << "\n";
+        }
         for (size_t k = 0; k < methods.size(); ++k) {
           for (const auto& l : stats[k].frame_lines)
             fc << "\"" << methods[k]->Name() << "\"," << l << "\n";
@@ -483,7 +511,10 @@ int RunPlanesBench(const PlanesBenchOptions& opt) {
          << "True floor = the frame's planes contain the reference floor "
             "(ReferenceFloorWorld, fitted to all frames; its normal is "
          << Fmt(ref_floor_deg, 2)
-         << " deg from gravity-direction.txt) within 2 deg and 3 cm. \"lowest horizontal\" = "
+         << " deg from gravity-direction.txt) within 2 deg and 3 cm. The reference floor is "
+            "visible (>= "
+         << kMinVisiblePixels << " pixels within 3 cm of it) in " << floor_visible << "/" << n
+         << " frames. \"lowest horizontal\" = "
             "the method's lowest plane whose world normal is within 10 deg of up and whose "
             "extent (sqrt(12 lambda1) x sqrt(12 lambda2) of its inliers) is >= 0.10 m^2 is that "
             "floor. Floor angle and offset std are over the frames "

@@ -12,7 +12,8 @@
 namespace strux::io {
 
 /// The components.jsonl record of one frame:
-/// {"frame", "timestamp", "time_ms", "segment_ms", "up_cam", "up_source",
+/// {"frame", "timestamp", "time_ms", "segment_ms", "stage_ms": {"detect", "semantic", "fusion",
+///  "validation"}, "up_cam", "up_source",
 ///  "components": [{"id", "label", "normal", "d", "centroid", "inliers", "score"
 ///                  [, "normal_world", "d_world"]}],
 ///  "rejected": [{"normal", "d", "label", "reason"}]}.
@@ -21,7 +22,8 @@ namespace strux::io {
 nlohmann::ordered_json ComponentsRecordJson(const pipeline::FrameResult& result);
 
 /// Component index + 1 per pixel (0 = no component): the union of the inlier pixels of each
-/// component's geometric planes. Size result.width x result.height.
+/// component's geometric planes, each inlier filling the inlier_stride_px square it was sampled
+/// from. Size result.width x result.height.
 Image<uint16_t> ComponentMask(const pipeline::FrameResult& result);
 
 /// DIR/masks/<frame index, 6 digits>.png.

@@ -138,32 +138,37 @@ ColorImage ReadColorImage(const std::string& path, int width, int height) {
   } else if (m.depth() != CV_8U) {
     throw BadFrameError(path, "colour image must be 8- or 16-bit, got " + DescribeType(m));
   }
-  cv::Mat rgb;
+  int code = 0;
   switch (m.channels()) {
     case 1:
-      cv::cvtColor(m, rgb, cv::COLOR_GRAY2RGB);
+      code = cv::COLOR_GRAY2RGB;
       break;
     case 3:
-      cv::cvtColor(m, rgb, cv::COLOR_BGR2RGB);
+      code = cv::COLOR_BGR2RGB;
       break;
     case 4:
-      cv::cvtColor(m, rgb, cv::COLOR_BGRA2RGB);
+      code = cv::COLOR_BGRA2RGB;
       break;
     default:
       throw BadFrameError(path,
                           "colour image must have 1, 3 or 4 channels, got " + DescribeType(m));
   }
-  if (width > 0 && height > 0 && (rgb.cols != width || rgb.rows != height)) {
+  if (width > 0 && height > 0 && (m.cols != width || m.rows != height)) {
     cv::Mat resized;
-    const bool shrink = width < rgb.cols && height < rgb.rows;
-    cv::resize(rgb, resized, cv::Size(width, height), 0, 0,
+    const bool shrink = width < m.cols && height < m.rows;
+    cv::resize(m, resized, cv::Size(width, height), 0, 0,
                shrink ? cv::INTER_AREA : cv::INTER_LINEAR);
-    rgb = resized;
+    m = resized;
   }
-  ColorImage out(rgb.cols, rgb.rows, 3);
-  for (int v = 0; v < rgb.rows; ++v) {
-    const uint8_t* row = rgb.ptr<uint8_t>(v);
-    std::copy(row, row + 3 * rgb.cols, out.data.begin() + static_cast<size_t>(v) * 3 * rgb.cols);
+  // Convert straight into the result's buffer (cvtColor reuses a destination of the right size).
+  ColorImage out(m.cols, m.rows, 3);
+  cv::Mat dst(m.rows, m.cols, CV_8UC3, out.data.data());
+  cv::cvtColor(m, dst, code);
+  if (dst.ptr<uint8_t>(0) != out.data.data()) {
+    for (int v = 0; v < dst.rows; ++v) {
+      const uint8_t* row = dst.ptr<uint8_t>(v);
+      std::copy(row, row + 3 * dst.cols, out.data.begin() + static_cast<size_t>(v) * 3 * dst.cols);
+    }
   }
   return out;
 }

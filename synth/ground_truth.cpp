@@ -32,15 +32,15 @@ void GroundTruthScene::Validate() const {
   };
   for (size_t i = 0; i < components.size(); ++i) {
     const auto& c = components[i];
-    if (c.id != static_cast<int>(i)) fail("component at index " + std::to_string(i) + " has id " +
-                                          std::to_string(c.id));
+    if (c.id != static_cast<int>(i))
+      fail("component at index " + std::to_string(i) + " has id " + std::to_string(c.id));
     if (c.plane_id < 0 || c.plane_id >= static_cast<int>(planes.size())) {
       fail("component " + std::to_string(c.id) + " has unknown plane_id " +
            std::to_string(c.plane_id));
     }
     for (int sid : c.surface_ids) {
-      if (!Surface(sid)) fail("component " + std::to_string(c.id) + " names unknown surface " +
-                              std::to_string(sid));
+      if (!Surface(sid))
+        fail("component " + std::to_string(c.id) + " names unknown surface " + std::to_string(sid));
     }
   }
   for (const auto& s : surfaces) {
@@ -52,8 +52,8 @@ void GroundTruthScene::Validate() const {
   }
   for (size_t i = 0; i < rooms.size(); ++i) {
     const auto& r = rooms[i];
-    if (r.id != static_cast<int>(i)) fail("room at index " + std::to_string(i) + " has id " +
-                                          std::to_string(r.id));
+    if (r.id != static_cast<int>(i))
+      fail("room at index " + std::to_string(i) + " has id " + std::to_string(r.id));
     for (int w : r.wall_ids) {
       if (w < 0 || w >= static_cast<int>(components.size())) {
         fail("room " + std::to_string(r.id) + " names unknown wall " + std::to_string(w));
@@ -150,8 +150,10 @@ FrameMatchResult MatchPlanesToGroundTruth(const GroundTruthScene& scene,
       const size_t n_in = detected[k].inlier_pixels.size();
       const auto it = inliers_on[k].find(vc.component_id);
       const double overlap =
-          n_in == 0 ? 0.0 : (it == inliers_on[k].end() ? 0.0 : static_cast<double>(it->second) /
-                                                                  static_cast<double>(n_in));
+          n_in == 0 ? 0.0
+                    : (it == inliers_on[k].end()
+                           ? 0.0
+                           : static_cast<double>(it->second) / static_cast<double>(n_in));
       if (config.min_overlap > 0.0 && overlap < config.min_overlap) continue;
       // Normalized distance in parameter space; ties broken by overlap.
       const double cost = angle / std::max(config.angle_tol_deg, 1e-9) +

@@ -40,10 +40,10 @@ enum class SemanticClass : uint8_t {
 
 /// One rendered planar polygon (furniture included).
 struct GtSurface {
-  int id = 0;                                 ///< Instance id (>= 1), value in instance/ images.
-  SemanticClass cls = SemanticClass::kOther;  ///< Semantic class (label/ images hold its id).
-  Plane plane_world;                          ///< Plane, normal toward the free space it faces.
-  std::vector<Eigen::Vector3d> polygon_world; ///< Vertices in order, world frame, metres.
+  int id = 0;                                  ///< Instance id (>= 1), value in instance/ images.
+  SemanticClass cls = SemanticClass::kOther;   ///< Semantic class (label/ images hold its id).
+  Plane plane_world;                           ///< Plane, normal toward the free space it faces.
+  std::vector<Eigen::Vector3d> polygon_world;  ///< Vertices in order, world frame, metres.
   int plane_id = -1;      ///< Infinite building plane it lies on, -1 for non-building surfaces.
   int component_id = -1;  ///< Building component it belongs to, -1 for non-building surfaces.
 };
@@ -109,11 +109,11 @@ std::vector<VisibleComponent> VisibleComponents(const GroundTruthScene& scene,
 
 /// Tolerances for matching detected planes to ground-truth components.
 struct PlaneMatchConfig {
-  double angle_tol_deg = 10.0;   ///< Max angle between the normals, degrees.
-  double offset_tol_m = 0.10;    ///< Max difference of the camera-frame offsets d, metres.
-  int min_pixels = 1000;         ///< A component counts as visible with at least this many pixels.
-  double min_overlap = 0.0;      ///< Min fraction of the plane's inliers on the component's
-                                 ///< pixels (0 = plane parameters only).
+  double angle_tol_deg = 10.0;  ///< Max angle between the normals, degrees.
+  double offset_tol_m = 0.10;   ///< Max difference of the camera-frame offsets d, metres.
+  int min_pixels = 1000;        ///< A component counts as visible with at least this many pixels.
+  double min_overlap = 0.0;     ///< Min fraction of the plane's inliers on the component's
+                                ///< pixels (0 = plane parameters only).
   std::vector<std::string> types{"wall", "floor"};  ///< Component types to evaluate.
 
   /// Throws std::invalid_argument for negative tolerances or an overlap outside [0, 1].
@@ -130,11 +130,11 @@ struct PlaneMatchConfig {
 
 /// The outcome for one visible ground-truth component.
 struct ComponentMatch {
-  VisibleComponent gt;        ///< The visible component.
-  int detected_index = -1;    ///< Index into the detected planes, -1 when none matched.
-  double angle_deg = 0.0;     ///< Normal angle to the matched plane, degrees (0 when none).
-  double offset_m = 0.0;      ///< |d_detected - d_gt|, metres (0 when none).
-  double overlap = 0.0;       ///< Fraction of the matched plane's inliers on the component.
+  VisibleComponent gt;      ///< The visible component.
+  int detected_index = -1;  ///< Index into the detected planes, -1 when none matched.
+  double angle_deg = 0.0;   ///< Normal angle to the matched plane, degrees (0 when none).
+  double offset_m = 0.0;    ///< |d_detected - d_gt|, metres (0 when none).
+  double overlap = 0.0;     ///< Fraction of the matched plane's inliers on the component.
 };
 
 /// Per-frame matching result.

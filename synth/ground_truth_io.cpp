@@ -14,7 +14,9 @@ namespace {
 using json = nlohmann::json;
 
 json V3(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-Eigen::Vector3d ToV3(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+Eigen::Vector3d ToV3(const json& j) {
+  return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()};
+}
 
 }  // namespace
 
@@ -67,7 +69,8 @@ GroundTruthScene GroundTruthSceneFromJson(const std::string& text, const std::st
   try {
     const json j = json::parse(text);
     if (j.value("format", "") != "strux-synth-scene") {
-      throw io::InputError(source, "not a strux synth scene (\"format\" is not \"strux-synth-scene\")");
+      throw io::InputError(source,
+                           "not a strux synth scene (\"format\" is not \"strux-synth-scene\")");
     }
     s.preset = j.value("preset", "");
     s.seed = j.value("seed", uint64_t{0});
@@ -160,7 +163,9 @@ Image<T> ReadGray(const std::string& path, int depth) {
 }
 }  // namespace
 
-Image<uint16_t> ReadInstanceImage(const std::string& path) { return ReadGray<uint16_t>(path, CV_16U); }
+Image<uint16_t> ReadInstanceImage(const std::string& path) {
+  return ReadGray<uint16_t>(path, CV_16U);
+}
 Image<uint8_t> ReadLabelImage(const std::string& path) { return ReadGray<uint8_t>(path, CV_8U); }
 
 }  // namespace strux::synth

@@ -23,8 +23,11 @@ struct PresetBuilder {
     d.name = name;
     d.seed = seed;
     d.ceiling_height_m = rng.Uniform(2.5, 3.0);
-    static const Vector3d kPalette[] = {{0.86, 0.84, 0.78}, {0.80, 0.84, 0.86}, {0.88, 0.80, 0.72},
-                                        {0.78, 0.84, 0.76}, {0.90, 0.88, 0.86}};
+    static const Vector3d kPalette[] = {{0.86, 0.84, 0.78},
+                                        {0.80, 0.84, 0.86},
+                                        {0.88, 0.80, 0.72},
+                                        {0.78, 0.84, 0.76},
+                                        {0.90, 0.88, 0.86}};
     wall_color = kPalette[rng.Index(5)];
   }
   Vector3d Tint(const Vector3d& c, double amount = 0.06) {
@@ -59,8 +62,7 @@ struct PresetBuilder {
     r.floor = std::move(floor);
     const int kind = rng.Index(3);
     r.floor_material = kind == 0 ? Material::kTiles : Material::kWood;
-    r.floor_color = kind == 0 ? Tint(Vector3d(0.70, 0.68, 0.62))
-                              : Tint(Vector3d(0.55, 0.38, 0.24));
+    r.floor_color = kind == 0 ? Tint(Vector3d(0.70, 0.68, 0.62)) : Tint(Vector3d(0.55, 0.38, 0.24));
     d.rooms.push_back(r);
     return d.rooms.back();
   }
@@ -109,8 +111,8 @@ SceneDescription Room(uint64_t seed) {
   p.Bed(0.71, D * 0.5, 90.0);                              // head against the x = 0 wall
   p.Chair(W - 0.6, 0.6, p.rng.Uniform(0, 90));
   // A closed door leaf against the x = W wall.
-  p.Box(SemanticClass::kDoor, {W - 0.021, D * 0.5, 1.025}, {0.04, 0.9, 2.05}, 0.0,
-        Material::kWood, Vector3d(0.55, 0.36, 0.22));
+  p.Box(SemanticClass::kDoor, {W - 0.021, D * 0.5, 1.025}, {0.04, 0.9, 2.05}, 0.0, Material::kWood,
+        Vector3d(0.55, 0.36, 0.22));
   return p.d;
 }
 
@@ -198,8 +200,8 @@ SceneDescription Corridors(uint64_t seed) {
   p.Box(SemanticClass::kOther, {L * 0.6, 0.25, 0.4}, {0.8, 0.4, 0.8}, 0.0, Material::kPaint,
         Vector3d(0.7, 0.3, 0.25));
   const double h = c / 2 + 0.05;
-  p.d.waypoints = {{h, h}, {L * 0.5, h}, {L - h, h}, {L - h, W * 0.5}, {L - h, W - h},
-                   {L * 0.5, W - h}, {h, W - h}, {h, W * 0.5}};
+  p.d.waypoints = {{h, h},         {L * 0.5, h},     {L - h, h}, {L - h, W * 0.5},
+                   {L - h, W - h}, {L * 0.5, W - h}, {h, W - h}, {h, W * 0.5}};
   p.d.waypoints_loop = true;
   return p.d;
 }

@@ -23,8 +23,8 @@ struct FrameSurface {
   float d;            // offset, camera frame (> 0: camera on the front side)
   Eigen::Vector3f u;  // local axes, camera frame
   Eigen::Vector3f v;
-  float u0, v0;       // u . origin, v . origin
-  int index;          // into surfaces_
+  float u0, v0;         // u . origin, v . origin
+  int index;            // into surfaces_
   Eigen::Vector3f rgb;  // base colour times the (constant) shading
 };
 
@@ -34,7 +34,9 @@ struct Hit {
   float s = 0.0f, q = 0.0f;
 };
 
-inline float Uniform16(uint64_t bits) { return static_cast<float>(bits & 0xFFFF) * (1.0f / 65536.0f); }
+inline float Uniform16(uint64_t bits) {
+  return static_cast<float>(bits & 0xFFFF) * (1.0f / 65536.0f);
+}
 
 }  // namespace
 
@@ -141,7 +143,8 @@ Renderer::Renderer(const SceneModel& scene, const RenderConfig& config) : config
           float dmin = std::numeric_limits<float>::infinity();
           for (size_t k = 0, l = sd.poly.size() - 1; k < sd.poly.size(); l = k++) {
             const Eigen::Vector2f a = sd.poly[l], ab = sd.poly[k] - sd.poly[l];
-            const float tt = std::clamp((c - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12f), 0.f, 1.f);
+            const float tt =
+                std::clamp((c - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12f), 0.f, 1.f);
             dmin = std::min(dmin, (c - (a + tt * ab)).norm());
           }
           sd.mask[static_cast<size_t>(j) * sd.mask_w + i] =
@@ -189,7 +192,8 @@ namespace {
 /// Bilinear lookup in the tileable noise texture; (x, y) in texels.
 inline float NoiseAt(const std::vector<float>& tex, float x, float y) {
   const float fx = std::floor(x), fy = std::floor(y);
-  const int ix = static_cast<int>(fx) & (kNoiseSize - 1), iy = static_cast<int>(fy) & (kNoiseSize - 1);
+  const int ix = static_cast<int>(fx) & (kNoiseSize - 1),
+            iy = static_cast<int>(fy) & (kNoiseSize - 1);
   const int ix1 = (ix + 1) & (kNoiseSize - 1), iy1 = (iy + 1) & (kNoiseSize - 1);
   const float tx = x - fx, ty = y - fy;
   const float* r0 = &tex[static_cast<size_t>(iy) * kNoiseSize];
@@ -268,11 +272,14 @@ RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera, uint64_t
     const int fi = static_cast<int>(fs.size());
     fs.push_back(f);
     const int tx0 = std::max(0, static_cast<int>(std::floor(umin)) / kTile);
-    const int tx1 = std::min(tiles_x - 1, static_cast<int>(std::floor(std::min(umax, W - 1.0))) / kTile);
+    const int tx1 =
+        std::min(tiles_x - 1, static_cast<int>(std::floor(std::min(umax, W - 1.0))) / kTile);
     const int ty0 = std::max(0, static_cast<int>(std::floor(vmin)) / kTile);
-    const int ty1 = std::min(tiles_y - 1, static_cast<int>(std::floor(std::min(vmax, H - 1.0))) / kTile);
+    const int ty1 =
+        std::min(tiles_y - 1, static_cast<int>(std::floor(std::min(vmax, H - 1.0))) / kTile);
     for (int ty = ty0; ty <= ty1; ++ty) {
-      for (int tx = tx0; tx <= tx1; ++tx) tiles[static_cast<size_t>(ty) * tiles_x + tx].push_back(fi);
+      for (int tx = tx0; tx <= tx1; ++tx)
+        tiles[static_cast<size_t>(ty) * tiles_x + tx].push_back(fi);
     }
   }
 
@@ -320,7 +327,8 @@ RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera, uint64_t
           const size_t idx = static_cast<size_t>(v) * W + u;
           hit_fs[idx] = h.frame_surface;
           if (h.frame_surface >= 0) {
-            out.color_instance.data[idx] = surfaces_[static_cast<size_t>(fs[h.frame_surface].index)].id;
+            out.color_instance.data[idx] =
+                surfaces_[static_cast<size_t>(fs[h.frame_surface].index)].id;
           }
           if (!c.render_color) continue;
           Eigen::Vector3f rgb(0.08f, 0.08f, 0.10f);
@@ -340,18 +348,23 @@ RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera, uint64_t
                 if (fa < 0.035f || fb < 0.035f) {
                   k = 0.55f;
                 } else {
-                  const uint64_t th = Hash64(static_cast<uint64_t>(static_cast<int64_t>(std::floor(a)) * 73856093) ^
-                                             static_cast<uint64_t>(static_cast<int64_t>(std::floor(b)) * 19349663) ^ sd.tex_seed);
-                  k = (0.86f + 0.2f * Uniform16(th)) * (0.9f + 0.15f * NoiseAt(noise_tex_, su * 90.f, sq * 90.f));
+                  const uint64_t th =
+                      Hash64(static_cast<uint64_t>(static_cast<int64_t>(std::floor(a)) * 73856093) ^
+                             static_cast<uint64_t>(static_cast<int64_t>(std::floor(b)) * 19349663) ^
+                             sd.tex_seed);
+                  k = (0.86f + 0.2f * Uniform16(th)) *
+                      (0.9f + 0.15f * NoiseAt(noise_tex_, su * 90.f, sq * 90.f));
                 }
                 break;
               }
               case Material::kWood: {
                 const float plank = std::floor(h.q / 0.14f);
                 const float fq = h.q / 0.14f - plank;
-                const float g = FastSin(su * 22.f + 7.f * NoiseAt(noise_tex_, su * 12.f, sq * 60.f + plank * 17.f));
+                const float g = FastSin(
+                    su * 22.f + 7.f * NoiseAt(noise_tex_, su * 12.f, sq * 60.f + plank * 17.f));
                 k = 0.78f + 0.10f * g +
-                    0.18f * Uniform16(Hash64(static_cast<uint64_t>(static_cast<int64_t>(plank)) ^ sd.tex_seed));
+                    0.18f * Uniform16(Hash64(static_cast<uint64_t>(static_cast<int64_t>(plank)) ^
+                                             sd.tex_seed));
                 if (fq < 0.03f) k *= 0.6f;
                 break;
               }
@@ -368,7 +381,8 @@ RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera, uint64_t
           const uint64_t nh = Hash64(frame_seed ^ 0xC0104ull, idx);
           uint8_t* px = &out.color.data[idx * 3];
           for (int ch = 0; ch < 3; ++ch) {
-            const float noise = (static_cast<float>((nh >> (ch * 8)) & 0xFF) - 127.5f) * (2.0f / 255.f);
+            const float noise =
+                (static_cast<float>((nh >> (ch * 8)) & 0xFF) - 127.5f) * (2.0f / 255.f);
             px[ch] = static_cast<uint8_t>(std::clamp(rgb[ch] * 255.f + noise, 0.f, 255.f));
           }
         }
@@ -426,7 +440,8 @@ RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera, uint64_t
       double z = h.t;
       if (nz.enabled) {
         const uint64_t h2 = Hash64(h1);
-        const float cos_inc = -(f.n.x() * x + f.n.y() * y + f.n.z()) / std::sqrt(x * x + y * y + 1.f);
+        const float cos_inc =
+            -(f.n.x() * x + f.n.y() * y + f.n.z()) / std::sqrt(x * x + y * y + 1.f);
         const float p_graze = std::clamp((cos_start - cos_inc) / (cos_start - cos_full), 0.f, 1.f);
         if (Uniform16(h2) < p_graze) continue;
         if (Uniform16(h2 >> 16) * 1.0f + Uniform16(h2 >> 32) * (1.0f / 65536.f) <

@@ -28,19 +28,19 @@ namespace strux::synth {
 
 /// Kinect-like depth noise model.
 struct DepthNoiseConfig {
-  bool enabled = true;                ///< False: exact depth (still quantised to depth_scale).
-  double axial_a_m = 0.0012;          ///< Axial sigma constant term, metres.
-  double axial_b_per_m = 0.0019;      ///< Axial sigma quadratic coefficient, 1/metres.
-  double axial_z0_m = 0.4;            ///< Depth of minimal axial sigma, metres.
-  double lateral_sigma_px = 0.5;      ///< Lateral jitter of the depth sample, pixels.
-  double disparity_step_px = 0.0;     ///< Disparity quantisation step, pixels (0 = off;
-                                      ///< 0.125 = Kinect v1; adds to the axial sigma).
-  double baseline_m = 0.075;          ///< Projector-camera baseline for disparity, metres.
-  double dropout_prob = 0.003;        ///< Probability of a random missing pixel.
-  double grazing_start_deg = 70.0;    ///< Incidence angle where grazing dropouts begin, degrees.
-  double grazing_full_deg = 84.0;     ///< Incidence angle beyond which depth is always missing.
-  double min_depth_m = 0.4;           ///< Nearest measurable depth, metres.
-  double max_depth_m = 8.0;           ///< Farthest measurable depth, metres.
+  bool enabled = true;              ///< False: exact depth (still quantised to depth_scale).
+  double axial_a_m = 0.0012;        ///< Axial sigma constant term, metres.
+  double axial_b_per_m = 0.0019;    ///< Axial sigma quadratic coefficient, 1/metres.
+  double axial_z0_m = 0.4;          ///< Depth of minimal axial sigma, metres.
+  double lateral_sigma_px = 0.5;    ///< Lateral jitter of the depth sample, pixels.
+  double disparity_step_px = 0.0;   ///< Disparity quantisation step, pixels (0 = off;
+                                    ///< 0.125 = Kinect v1; adds to the axial sigma).
+  double baseline_m = 0.075;        ///< Projector-camera baseline for disparity, metres.
+  double dropout_prob = 0.003;      ///< Probability of a random missing pixel.
+  double grazing_start_deg = 70.0;  ///< Incidence angle where grazing dropouts begin, degrees.
+  double grazing_full_deg = 84.0;   ///< Incidence angle beyond which depth is always missing.
+  double min_depth_m = 0.4;         ///< Nearest measurable depth, metres.
+  double max_depth_m = 8.0;         ///< Farthest measurable depth, metres.
 
   /// Throws std::invalid_argument for negative sigmas, probabilities outside [0, 1] or bad ranges.
   void Validate() const;
@@ -97,10 +97,10 @@ struct RenderConfig {
 
 /// One rendered frame.
 struct RenderedFrame {
-  ColorImage color;             ///< RGB8 (empty when render_color is false).
-  DepthImage depth;             ///< Raw depth at depth_scale; 0 = no measurement.
-  Image<uint8_t> label;         ///< NYU40 class of the depth sample; 0 where depth is 0.
-  Image<uint16_t> instance;     ///< Surface id of the depth sample; 0 where depth is 0.
+  ColorImage color;                ///< RGB8 (empty when render_color is false).
+  DepthImage depth;                ///< Raw depth at depth_scale; 0 = no measurement.
+  Image<uint8_t> label;            ///< NYU40 class of the depth sample; 0 where depth is 0.
+  Image<uint16_t> instance;        ///< Surface id of the depth sample; 0 where depth is 0.
   Image<uint16_t> color_instance;  ///< Surface seen by the colour pixel (glass included,
                                    ///< no dropouts); 0 where the ray hits nothing.
 };
@@ -127,10 +127,10 @@ class Renderer {
  private:
   RenderConfig config_;
   std::vector<SurfaceData> surfaces_;
-  std::vector<float> noise_tex_;   ///< Tileable value-noise texture, kNoiseSize^2 in [0, 1].
-  std::vector<float> gauss_table_; ///< Standard normal variates for hashing.
+  std::vector<float> noise_tex_;    ///< Tileable value-noise texture, kNoiseSize^2 in [0, 1].
+  std::vector<float> gauss_table_;  ///< Standard normal variates for hashing.
   Eigen::Vector3d light_world_;
-  std::vector<int> hit_scratch_;   ///< Per-pixel hit of the primary rays (reused per frame).
+  std::vector<int> hit_scratch_;  ///< Per-pixel hit of the primary rays (reused per frame).
 };
 
 }  // namespace strux::synth

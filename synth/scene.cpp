@@ -71,8 +71,8 @@ std::vector<StraightWall> ExpandWalls(const SceneDescription& desc) {
       const double t0 = a0 + (a1 - a0) * k / w.arc_segments;
       const double t1 = a0 + (a1 - a0) * (k + 1) / w.arc_segments;
       out.push_back({w.arc_center + w.arc_radius_m * Vector2d(std::cos(t0), std::sin(t0)),
-                     w.arc_center + w.arc_radius_m * Vector2d(std::cos(t1), std::sin(t1)), h, &w,
-                     i, false});
+                     w.arc_center + w.arc_radius_m * Vector2d(std::cos(t1), std::sin(t1)), h, &w, i,
+                     false});
     }
   }
   return out;
@@ -248,8 +248,7 @@ int SceneModel::RoomAt(const Vector2d& xy) const {
 
 void ValidateSceneDescription(const SceneDescription& desc) {
   if (!(desc.ceiling_height_m >= 1.5 && desc.ceiling_height_m <= 10.0)) {
-    Fail("ceiling_height_m " + std::to_string(desc.ceiling_height_m) +
-         " is outside [1.5, 10] m");
+    Fail("ceiling_height_m " + std::to_string(desc.ceiling_height_m) + " is outside [1.5, 10] m");
   }
   if (desc.rooms.empty()) Fail("no rooms: at least one room or corridor floor is needed");
   for (size_t i = 0; i < desc.walls.size(); ++i) {

@@ -44,7 +44,8 @@ double Num(const YAML::Node& n, const std::string& what) {
 
 template <int D>
 Eigen::Matrix<double, D, 1> Vec(const YAML::Node& n, const std::string& what) {
-  if (!n.IsSequence() || n.size() != D) Bad(n, what + " must be a list of " + std::to_string(D) + " numbers");
+  if (!n.IsSequence() || n.size() != D)
+    Bad(n, what + " must be a list of " + std::to_string(D) + " numbers");
   Eigen::Matrix<double, D, 1> v;
   for (int i = 0; i < D; ++i) v[i] = Num(n[i], what);
   return v;
@@ -73,11 +74,13 @@ std::string Str(const YAML::Node& n, const std::string& what) {
 
 SceneDescription FromYaml(const YAML::Node& root) {
   SceneDescription d;
-  CheckKeys(root, "scene", {"name", "seed", "ceiling_height_m", "walls", "rooms", "boxes",
-                            "waypoints", "waypoints_loop"});
+  CheckKeys(root, "scene",
+            {"name", "seed", "ceiling_height_m", "walls", "rooms", "boxes", "waypoints",
+             "waypoints_loop"});
   if (root["name"]) d.name = Str(root["name"], "name");
   if (root["seed"]) d.seed = static_cast<uint64_t>(Num(root["seed"], "seed"));
-  if (root["ceiling_height_m"]) d.ceiling_height_m = Num(root["ceiling_height_m"], "ceiling_height_m");
+  if (root["ceiling_height_m"])
+    d.ceiling_height_m = Num(root["ceiling_height_m"], "ceiling_height_m");
   if (const auto rooms = root["rooms"]) {
     if (!rooms.IsSequence()) Bad(rooms, "rooms must be a list");
     for (size_t i = 0; i < rooms.size(); ++i) {
@@ -89,7 +92,8 @@ SceneDescription FromYaml(const YAML::Node& root) {
       if (r["type"]) rs.type = Str(r["type"], w + ".type");
       if (!r["floor"]) Bad(r, w + " has no floor polygon");
       rs.floor = Poly(r["floor"], w + ".floor");
-      if (r["floor_material"]) rs.floor_material = Enum<Material>(r["floor_material"], w + ".floor_material");
+      if (r["floor_material"])
+        rs.floor_material = Enum<Material>(r["floor_material"], w + ".floor_material");
       if (r["floor_color"]) rs.floor_color = Vec<3>(r["floor_color"], w + ".floor_color");
       if (r["ceiling_color"]) rs.ceiling_color = Vec<3>(r["ceiling_color"], w + ".ceiling_color");
       d.rooms.push_back(rs);
@@ -111,7 +115,8 @@ SceneDescription FromYaml(const YAML::Node& root) {
         ws.arc_radius_m = Num(a["radius_m"], w + ".arc.radius_m");
         if (a["start_deg"]) ws.arc_start_deg = Num(a["start_deg"], w + ".arc.start_deg");
         if (a["end_deg"]) ws.arc_end_deg = Num(a["end_deg"], w + ".arc.end_deg");
-        if (a["segments"]) ws.arc_segments = static_cast<int>(Num(a["segments"], w + ".arc.segments"));
+        if (a["segments"])
+          ws.arc_segments = static_cast<int>(Num(a["segments"], w + ".arc.segments"));
       } else {
         if (!n["from"] || !n["to"]) Bad(n, w + " needs from and to (or arc)");
         ws.from = Vec<2>(n["from"], w + ".from");
@@ -191,7 +196,8 @@ SceneDescription ParseSceneDescription(const std::string& text, const std::strin
     if (!root || root.IsNull()) throw io::InputError(source, "empty scene description");
     d = FromYaml(root);
   } catch (const ParseError& e) {
-    throw io::InputError(source, (e.line > 0 ? "line " + std::to_string(e.line) + ": " : "") + e.message);
+    throw io::InputError(source,
+                         (e.line > 0 ? "line " + std::to_string(e.line) + ": " : "") + e.message);
   } catch (const YAML::Exception& e) {
     throw io::InputError(source, std::string("malformed YAML/JSON: ") + e.what());
   }

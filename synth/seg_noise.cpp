@@ -1,6 +1,7 @@
 #include "synth/seg_noise.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -12,35 +13,42 @@ namespace {
 
 constexpr uint8_t kWall = 1, kCeiling = 22, kCabinet = 3;
 
-/// Chamfer (3-4) distance in pixels to the nearest pixel where `seed` is true.
+/// Chamfer distance (1, sqrt 2) in pixels to the nearest pixel where `seed` is true; two raster
+/// passes over a padded copy so the inner loops have no border tests.
 std::vector<float> DistanceTransform(const std::vector<uint8_t>& seed, int W, int H) {
-  const float inf = 1e9f;
-  std::vector<float> d(seed.size());
-  for (size_t i = 0; i < seed.size(); ++i) d[i] = seed[i] ? 0.f : inf;
-  auto at = [&](int u, int v) -> float& { return d[static_cast<size_t>(v) * W + u]; };
+  const float inf = 1e9f, diag = 1.4142f;
+  const int P = W + 2;
+  std::vector<float> d(static_cast<size_t>(P) * (H + 2), inf);
   for (int v = 0; v < H; ++v) {
-    for (int u = 0; u < W; ++u) {
-      float& x = at(u, v);
-      if (u > 0) x = std::min(x, at(u - 1, v) + 1.f);
-      if (v > 0) {
-        x = std::min(x, at(u, v - 1) + 1.f);
-        if (u > 0) x = std::min(x, at(u - 1, v - 1) + 1.4142f);
-        if (u + 1 < W) x = std::min(x, at(u + 1, v - 1) + 1.4142f);
-      }
-    }
+    const uint8_t* s = &seed[static_cast<size_t>(v) * W];
+    float* row = &d[static_cast<size_t>(v + 1) * P + 1];
+    for (int u = 0; u < W; ++u) row[u] = s[u] ? 0.f : inf;
   }
-  for (int v = H - 1; v >= 0; --v) {
-    for (int u = W - 1; u >= 0; --u) {
-      float& x = at(u, v);
-      if (u + 1 < W) x = std::min(x, at(u + 1, v) + 1.f);
-      if (v + 1 < H) {
-        x = std::min(x, at(u, v + 1) + 1.f);
-        if (u + 1 < W) x = std::min(x, at(u + 1, v + 1) + 1.4142f);
-        if (u > 0) x = std::min(x, at(u - 1, v + 1) + 1.4142f);
-      }
+  // Each pass: the previous row's candidates first (vectorizable), then the in-row sweep; the
+  // result equals the classic one-sweep chamfer pass since min is order-independent.
+  for (int v = 1; v <= H; ++v) {
+    float* row = &d[static_cast<size_t>(v) * P];
+    const float* up = row - P;
+    for (int u = 1; u <= W; ++u) {
+      row[u] =
+          std::min(std::min(row[u], up[u] + 1.f), std::min(up[u - 1] + diag, up[u + 1] + diag));
     }
+    for (int u = 1; u <= W; ++u) row[u] = std::min(row[u], row[u - 1] + 1.f);
   }
-  return d;
+  for (int v = H; v >= 1; --v) {
+    float* row = &d[static_cast<size_t>(v) * P];
+    const float* dn = row + P;
+    for (int u = 1; u <= W; ++u) {
+      row[u] =
+          std::min(std::min(row[u], dn[u] + 1.f), std::min(dn[u - 1] + diag, dn[u + 1] + diag));
+    }
+    for (int u = W; u >= 1; --u) row[u] = std::min(row[u], row[u + 1] + 1.f);
+  }
+  std::vector<float> out(static_cast<size_t>(W) * H);
+  for (int v = 0; v < H; ++v) {
+    std::copy_n(&d[static_cast<size_t>(v + 1) * P + 1], W, &out[static_cast<size_t>(v) * W]);
+  }
+  return out;
 }
 
 /// Pixels with a 4-neighbour of a different label.
@@ -89,13 +97,20 @@ uint8_t WrongClass(uint8_t truth, Rng& rng) {
   static const uint8_t kTableAlt[] = {40, 3, 5};
   static const uint8_t kOtherAlt[] = {40, 3, 1};
   switch (truth) {
-    case 1: return kWallAlt[rng.Index(4)];
-    case 2: return kFloorAlt[rng.Index(3)];
-    case 3: return kCabAlt[rng.Index(3)];
-    case 7: return kTableAlt[rng.Index(3)];
-    case 22: return 1;
-    case 4: return rng.Index(2) ? 40 : 5;
-    default: return kOtherAlt[rng.Index(3)];
+    case 1:
+      return kWallAlt[rng.Index(4)];
+    case 2:
+      return kFloorAlt[rng.Index(3)];
+    case 3:
+      return kCabAlt[rng.Index(3)];
+    case 7:
+      return kTableAlt[rng.Index(3)];
+    case 22:
+      return 1;
+    case 4:
+      return rng.Index(2) ? 40 : 5;
+    default:
+      return kOtherAlt[rng.Index(3)];
   }
 }
 
@@ -103,17 +118,21 @@ uint8_t WrongClass(uint8_t truth, Rng& rng) {
 
 SegNoiseParams SegNoiseParamsFor(SegNoiseLevel level) {
   switch (level) {
-    case SegNoiseLevel::kNone: return {};
-    case SegNoiseLevel::kLow: return {1, 1, 4, 0.1, 0.2, 10, 25};
-    case SegNoiseLevel::kMedium: return {2, 3, 10, 0.3, 0.8, 15, 45};
-    case SegNoiseLevel::kHigh: return {4, 6, 25, 0.6, 2.0, 20, 70};
+    case SegNoiseLevel::kNone:
+      return {};
+    case SegNoiseLevel::kLow:
+      return {1, 1, 4, 0.1, 0.2, 10, 25};
+    case SegNoiseLevel::kMedium:
+      return {2, 3, 10, 0.3, 0.8, 15, 45};
+    case SegNoiseLevel::kHigh:
+      return {4, 6, 25, 0.6, 2.0, 20, 70};
   }
   return {};
 }
 
 SegPrediction SimulateSegmentation(const GroundTruthScene& scene,
-                                   const Image<uint16_t>& color_instance,
-                                   const SegNoiseParams& p, uint64_t seed, double time_s) {
+                                   const Image<uint16_t>& color_instance, const SegNoiseParams& p,
+                                   uint64_t seed, double time_s) {
   const int W = color_instance.width, H = color_instance.height;
   const size_t N = color_instance.pixels();
   int max_id = 0;
@@ -138,7 +157,8 @@ SegPrediction SimulateSegmentation(const GroundTruthScene& scene,
       const uint16_t id = color_instance.data[i];
       if (truth[i] != kCabinet || !vertical[id]) continue;
       if (decision[id] < 0) {
-        const double u = static_cast<double>(Hash64(id, block * 131 + 7) >> 11) / 9007199254740992.0;
+        const double u =
+            static_cast<double>(Hash64(id, block * 131 + 7) >> 11) / 9007199254740992.0;
         decision[id] = u < p.cabinet_as_wall_prob ? 1 : 0;
       }
       if (decision[id]) {
@@ -153,7 +173,8 @@ SegPrediction SimulateSegmentation(const GroundTruthScene& scene,
   std::vector<uint8_t> lab(N), pen(N);
   for (int v = 0; v < H; ++v) {
     for (int u = 0; u < W; ++u) {
-      const size_t j = static_cast<size_t>(std::clamp(v + sy, 0, H - 1)) * W + std::clamp(u + sx, 0, W - 1);
+      const size_t j =
+          static_cast<size_t>(std::clamp(v + sy, 0, H - 1)) * W + std::clamp(u + sx, 0, W - 1);
       lab[static_cast<size_t>(v) * W + u] = truth[j];
       pen[static_cast<size_t>(v) * W + u] = conf_penalty[j];
     }
@@ -169,32 +190,44 @@ SegPrediction SimulateSegmentation(const GroundTruthScene& scene,
         if (dist[i] > p.boundary_band_px) continue;
         const int du = static_cast<int>(std::lround(p.boundary_band_px * fu.At(u, v)));
         const int dv = static_cast<int>(std::lround(p.boundary_band_px * fv.At(u, v)));
-        out[i] = lab[static_cast<size_t>(std::clamp(v + dv, 0, H - 1)) * W + std::clamp(u + du, 0, W - 1)];
+        out[i] = lab[static_cast<size_t>(std::clamp(v + dv, 0, H - 1)) * W +
+                     std::clamp(u + du, 0, W - 1)];
       }
     }
     lab.swap(out);
   }
-  // (3) Ceiling/wall confusion near their common edge.
+  // (3) Ceiling/wall confusion near their common edge (one distance transform from the edge).
   if (p.ceiling_wall_band_px > 0) {
-    std::vector<uint8_t> is_wall(N), is_ceiling(N);
-    for (size_t i = 0; i < N; ++i) {
-      is_wall[i] = lab[i] == kWall;
-      is_ceiling[i] = lab[i] == kCeiling;
-    }
-    const auto d_wall = DistanceTransform(is_wall, W, H);
-    const auto d_ceil = DistanceTransform(is_ceiling, W, H);
-    const SmoothField f(W, H, 32, Hash64(seed, 3));
-    for (int v = 0; v < H; ++v) {
-      for (int u = 0; u < W; ++u) {
+    std::vector<uint8_t> edge(N, 0);
+    bool any = false;
+    for (int v = 0; v + 1 < H; ++v) {
+      for (int u = 0; u + 1 < W; ++u) {
         const size_t i = static_cast<size_t>(v) * W + u;
-        const float n = f.At(u, v);  // > 0: ceiling grows into the wall, < 0: the reverse
-        const float band = p.ceiling_wall_band_px * std::abs(n);
-        if (lab[i] == kWall && n > 0 && d_ceil[i] < band) {
-          lab[i] = kCeiling;
-          pen[i] = 140;
-        } else if (lab[i] == kCeiling && n < 0 && d_wall[i] < band) {
-          lab[i] = kWall;
-          pen[i] = 140;
+        const uint8_t a = lab[i];
+        if (a != kWall && a != kCeiling) continue;
+        const uint8_t other = a == kWall ? kCeiling : kWall;
+        if (lab[i + 1] == other || lab[i + W] == other) {
+          edge[i] = 1;
+          any = true;
+        }
+      }
+    }
+    if (any) {
+      const auto d_edge = DistanceTransform(edge, W, H);
+      const SmoothField f(W, H, 32, Hash64(seed, 3));
+      for (int v = 0; v < H; ++v) {
+        for (int u = 0; u < W; ++u) {
+          const size_t i = static_cast<size_t>(v) * W + u;
+          if (lab[i] != kWall && lab[i] != kCeiling) continue;
+          const float n = f.At(u, v);  // > 0: ceiling grows into the wall, < 0: the reverse
+          if (d_edge[i] >= p.ceiling_wall_band_px * std::abs(n)) continue;
+          if (lab[i] == kWall && n > 0) {
+            lab[i] = kCeiling;
+            pen[i] = 140;
+          } else if (lab[i] == kCeiling && n < 0) {
+            lab[i] = kWall;
+            pen[i] = 140;
+          }
         }
       }
     }
@@ -202,7 +235,8 @@ SegPrediction SimulateSegmentation(const GroundTruthScene& scene,
   // (5) Wrong-class blobs (Poisson count).
   if (p.blobs_per_frame > 0) {
     int count = 0;
-    for (double l = std::exp(-p.blobs_per_frame), prod = rng.Uniform(); prod > l; prod *= rng.Uniform())
+    for (double l = std::exp(-p.blobs_per_frame), prod = rng.Uniform(); prod > l;
+         prod *= rng.Uniform())
       ++count;
     for (int b = 0; b < count; ++b) {
       const int cu = rng.Index(W), cv = rng.Index(H);
@@ -233,11 +267,14 @@ SegPrediction SimulateSegmentation(const GroundTruthScene& scene,
   out.label.data = lab;
   const bool exact = p.shift_px == 0 && p.boundary_band_px == 0 && p.blobs_per_frame == 0 &&
                      p.ceiling_wall_band_px == 0 && p.cabinet_as_wall_prob == 0;
-  const auto dist = exact ? std::vector<float>(N, 1e9f) : DistanceTransform(Boundaries(lab, W, H), W, H);
+  const auto dist =
+      exact ? std::vector<float>(N, 1e9f) : DistanceTransform(Boundaries(lab, W, H), W, H);
   const float scale = static_cast<float>(std::max(1, p.boundary_band_px + p.shift_px));
+  std::array<float, 257> drop{};  // 150 exp(-d / scale) at d = k / 4 px
+  for (size_t k = 0; k < drop.size(); ++k) drop[k] = 150.f * std::exp(-0.25f * k / scale);
   for (size_t i = 0; i < N; ++i) {
     if (lab[i] == 0) continue;
-    float c = 255.f - 150.f * std::exp(-dist[i] / scale);
+    float c = 255.f - drop[static_cast<size_t>(std::min(dist[i] * 4.f, 256.f))];
     if (pen[i] > 0) c = std::min(c, 255.f - pen[i]);
     if (!exact) c -= static_cast<float>(Hash64(seed, i) & 7);
     out.confidence.data[i] = static_cast<uint8_t>(std::clamp(c, 1.f, 255.f));

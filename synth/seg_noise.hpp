@@ -32,13 +32,13 @@ enum class SegNoiseLevel {
 
 /// Parameters of the error model (see the file comment for their meaning).
 struct SegNoiseParams {
-  int shift_px = 0;                  ///< Max global label shift, pixels.
-  int boundary_band_px = 0;          ///< Boundary displacement amplitude, pixels.
-  int ceiling_wall_band_px = 0;      ///< Ceiling/wall confusion band, pixels.
-  double cabinet_as_wall_prob = 0;   ///< Probability a cupboard face is called wall.
-  double blobs_per_frame = 0;        ///< Mean number of wrong-class blobs per frame.
-  int blob_radius_min_px = 10;       ///< Smallest blob radius, pixels.
-  int blob_radius_max_px = 40;       ///< Largest blob radius, pixels.
+  int shift_px = 0;                 ///< Max global label shift, pixels.
+  int boundary_band_px = 0;         ///< Boundary displacement amplitude, pixels.
+  int ceiling_wall_band_px = 0;     ///< Ceiling/wall confusion band, pixels.
+  double cabinet_as_wall_prob = 0;  ///< Probability a cupboard face is called wall.
+  double blobs_per_frame = 0;       ///< Mean number of wrong-class blobs per frame.
+  int blob_radius_min_px = 10;      ///< Smallest blob radius, pixels.
+  int blob_radius_max_px = 40;      ///< Largest blob radius, pixels.
 };
 
 /// The parameters of a level.

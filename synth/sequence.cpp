@@ -90,11 +90,14 @@ SynthSummary WriteSynthSequence(const SceneDescription& desc, const SynthConfig&
   TextFile rgb_txt(out_dir + "/rgb.txt"), depth_txt(out_dir + "/depth.txt"),
       assoc_txt(out_dir + "/associations.txt"), gt_txt(out_dir + "/groundtruth.txt"),
       odo_txt(out_dir + "/odometry.txt");
-  const std::string head = "# strux synth: " + desc.name + " seed " + std::to_string(config.seed) + "\n";
+  const std::string head =
+      "# strux synth: " + desc.name + " seed " + std::to_string(config.seed) + "\n";
   rgb_txt << "# color images\n" << head << "# timestamp filename\n";
   depth_txt << "# depth maps (scale 5000 = 1 m)\n" << head << "# timestamp filename\n";
-  gt_txt << "# ground truth trajectory (camera to world)\n" << head << "# timestamp tx ty tz qx qy qz qw\n";
-  odo_txt << "# simulated drifting odometry (camera to world)\n" << head << "# timestamp tx ty tz qx qy qz qw\n";
+  gt_txt << "# ground truth trajectory (camera to world)\n"
+         << head << "# timestamp tx ty tz qx qy qz qw\n";
+  odo_txt << "# simulated drifting odometry (camera to world)\n"
+          << head << "# timestamp tx ty tz qx qy qz qw\n";
 
   std::vector<double> render_ms;
   const size_t n = traj.T_world_camera.size();
@@ -104,7 +107,8 @@ SynthSummary WriteSynthSequence(const SceneDescription& desc, const SynthConfig&
     const uint64_t frame_seed = Hash64(config.seed, i);
     const auto r0 = std::chrono::steady_clock::now();
     RenderedFrame f = renderer.Render(traj.T_world_camera[i], frame_seed);
-    render_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - r0).count());
+    render_ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - r0).count());
     const std::string name = Stamp(t) + ".png";
     cv::Mat rgb(H, W, CV_8UC3, f.color.data.data()), bgr;
     cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);

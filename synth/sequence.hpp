@@ -18,12 +18,12 @@ namespace strux::synth {
 
 /// Everything `strux synth` needs besides the scene.
 struct SynthConfig {
-  uint64_t seed = 1;              ///< Seed of trajectory, noise and segmentation errors.
-  RenderConfig render;            ///< Camera and depth noise.
-  TrajectoryConfig trajectory;    ///< Camera path (frames, speed, clearance).
-  OdometryConfig odometry;        ///< Drift of odometry.txt.
+  uint64_t seed = 1;            ///< Seed of trajectory, noise and segmentation errors.
+  RenderConfig render;          ///< Camera and depth noise.
+  TrajectoryConfig trajectory;  ///< Camera path (frames, speed, clearance).
+  OdometryConfig odometry;      ///< Drift of odometry.txt.
   SegNoiseLevel seg_noise = SegNoiseLevel::kMedium;  ///< Level of label_pred/ errors.
-  bool write_seg = true;          ///< Write label_pred/ and confidence/.
+  bool write_seg = true;                             ///< Write label_pred/ and confidence/.
 
   /// Validates the nested configs (throws std::invalid_argument).
   void Validate() const {
@@ -44,12 +44,12 @@ struct SynthConfig {
 
 /// What was written.
 struct SynthSummary {
-  std::string dir;                  ///< Output folder.
-  size_t frames = 0;                ///< Frames written.
-  double median_render_ms = 0.0;    ///< Median ray-casting time per frame (one thread), ms.
-  double total_s = 0.0;             ///< Wall time of the whole run, seconds.
-  GroundTruthScene scene;           ///< The ground truth written to scene.json.
-  Trajectory trajectory;            ///< Ground-truth poses.
+  std::string dir;                ///< Output folder.
+  size_t frames = 0;              ///< Frames written.
+  double median_render_ms = 0.0;  ///< Median ray-casting time per frame (one thread), ms.
+  double total_s = 0.0;           ///< Wall time of the whole run, seconds.
+  GroundTruthScene scene;         ///< The ground truth written to scene.json.
+  Trajectory trajectory;          ///< Ground-truth poses.
 };
 
 /// Called after each frame with (frames done, total).

@@ -215,7 +215,8 @@ void TrajectoryConfig::Validate() const {
   if (frames <= 0) fail("frames must be > 0");
   if (!(rate_hz > 0)) fail("rate_hz must be > 0");
   if (!(speed_mps > 0)) fail("speed_mps must be > 0");
-  if (!(height_min_m > 0 && height_min_m <= height_max_m)) fail("need 0 < height_min_m <= height_max_m");
+  if (!(height_min_m > 0 && height_min_m <= height_max_m))
+    fail("need 0 < height_min_m <= height_max_m");
   if (!(clearance_m >= 0)) fail("clearance_m must be >= 0");
   if (max_attempts <= 0) fail("max_attempts must be > 0");
   if (yaw_sweep_deg < 0 || shake_rot_deg < 0 || shake_trans_m < 0) fail("amplitudes must be >= 0");
@@ -227,8 +228,7 @@ void OdometryConfig::Validate() const {
     throw std::invalid_argument("OdometryConfig: sigmas must be >= 0");
 }
 
-Eigen::Isometry3d PoseFromYawPitchRoll(const Vector3d& eye, double yaw, double pitch,
-                                       double roll) {
+Eigen::Isometry3d PoseFromYawPitchRoll(const Vector3d& eye, double yaw, double pitch, double roll) {
   const Vector3d z(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw),
                    std::sin(pitch));
   const Vector3d x0 = z.cross(Vector3d::UnitZ()).normalized();
@@ -307,7 +307,8 @@ Trajectory GenerateTrajectory(const SceneModel& scene, const TrajectoryConfig& c
     const double dens = attempt < 2 ? 10.0 : std::max(0.15, 1.2 / (1 + attempt / 2));
     const std::vector<Vector2d> dense = Spline(Densify(pts, dens));
     std::vector<double> arc(dense.size(), 0.0);
-    for (size_t i = 1; i < dense.size(); ++i) arc[i] = arc[i - 1] + (dense[i] - dense[i - 1]).norm();
+    for (size_t i = 1; i < dense.size(); ++i)
+      arc[i] = arc[i - 1] + (dense[i] - dense[i - 1]).norm();
     // 3. Resample at a slowly varying speed.
     const double ph[8] = {rng.Uniform(0, 6.3), rng.Uniform(0, 6.3), rng.Uniform(0, 6.3),
                           rng.Uniform(0, 6.3), rng.Uniform(0, 6.3), rng.Uniform(0, 6.3),
@@ -339,9 +340,12 @@ Trajectory GenerateTrajectory(const SceneModel& scene, const TrajectoryConfig& c
     const double sweep = cfg.yaw_sweep_deg * kDeg;
     for (size_t i = 0; i < xy.size(); ++i) {
       const double t = static_cast<double>(i) * dt;
-      z[i] = zmid + 0.5 * (cfg.height_max_m - cfg.height_min_m) * std::sin(2 * M_PI * t / 11.0 + ph[1]);
-      const double want = heading[i] + sweep * (std::sin(2 * M_PI * t / 8.0 + ph[2]) +
-                                                0.35 * std::sin(2 * M_PI * t / 3.1 + ph[3])) / 1.35;
+      z[i] = zmid +
+             0.5 * (cfg.height_max_m - cfg.height_min_m) * std::sin(2 * M_PI * t / 11.0 + ph[1]);
+      const double want = heading[i] + sweep *
+                                           (std::sin(2 * M_PI * t / 8.0 + ph[2]) +
+                                            0.35 * std::sin(2 * M_PI * t / 3.1 + ph[3])) /
+                                           1.35;
       double best = want, best_free = -1;
       for (double off : {0.0, 20.0, -20.0, 40.0, -40.0, 60.0, -60.0, 90.0, -90.0, 135.0, -135.0}) {
         const double y = want + off * kDeg;
@@ -369,14 +373,17 @@ Trajectory GenerateTrajectory(const SceneModel& scene, const TrajectoryConfig& c
     for (size_t i = 0; i < xy.size() && ok; ++i) {
       const double t = static_cast<double>(i) * dt;
       auto shake = [&](double phase) {
-        return (std::sin(2 * M_PI * 5.3 * t + phase) + 0.6 * std::sin(2 * M_PI * 8.7 * t + 2 * phase)) / 1.6;
+        return (std::sin(2 * M_PI * 5.3 * t + phase) +
+                0.6 * std::sin(2 * M_PI * 8.7 * t + 2 * phase)) /
+               1.6;
       };
-      const double pitch = cfg.pitch_deg * kDeg + 6.0 * kDeg * std::sin(2 * M_PI * t / 6.3 + ph[4]) +
-                           sr * shake(ph[5]);
+      const double pitch = cfg.pitch_deg * kDeg +
+                           6.0 * kDeg * std::sin(2 * M_PI * t / 6.3 + ph[4]) + sr * shake(ph[5]);
       const double roll = 1.5 * kDeg * std::sin(2 * M_PI * t / 9.7 + ph[6]) + sr * shake(ph[7]);
       const Vector3d eye(xy[i].x() + st * shake(1.0 + ph[0]), xy[i].y() + st * shake(2.0 + ph[1]),
                          z[i] + st * shake(3.0 + ph[2]));
-      const Eigen::Isometry3d T = PoseFromYawPitchRoll(eye, yaw[i] + sr * shake(ph[3] + 0.5), pitch, roll);
+      const Eigen::Isometry3d T =
+          PoseFromYawPitchRoll(eye, yaw[i] + sr * shake(ph[3] + 0.5), pitch, roll);
       if (scene.RoomAt(eye.head<2>()) < 0) {
         ok = false;
         last_problem = "the path leaves the building at " + Pt(eye.head<2>());
@@ -413,7 +420,9 @@ std::vector<Eigen::Isometry3d> SimulateOdometry(const std::vector<Eigen::Isometr
     const Vector3d drv(sr * rng.Normal(), sr * rng.Normal(), sr * rng.Normal());
     Eigen::Isometry3d noisy = rel;
     noisy.translation() = scale * rel.translation() + dtv;
-    if (drv.norm() > 0) noisy.linear() = rel.linear() * Eigen::AngleAxisd(drv.norm(), drv.normalized()).toRotationMatrix();
+    if (drv.norm() > 0)
+      noisy.linear() =
+          rel.linear() * Eigen::AngleAxisd(drv.norm(), drv.normalized()).toRotationMatrix();
     out.push_back(out.back() * noisy);
   }
   return out;

@@ -54,7 +54,7 @@ struct TrajectoryConfig {
 
 /// Timestamped camera-to-world poses.
 struct Trajectory {
-  std::vector<double> timestamps_s;              ///< Seconds.
+  std::vector<double> timestamps_s;               ///< Seconds.
   std::vector<Eigen::Isometry3d> T_world_camera;  ///< Camera-to-world, metres.
 };
 
@@ -67,10 +67,10 @@ Trajectory GenerateTrajectory(const SceneModel& scene, const TrajectoryConfig& c
 /// Odometry drift model: each relative motion is perturbed in proportion to its length, plus a
 /// constant scale error; errors accumulate (random walk in the relative motion).
 struct OdometryConfig {
-  double trans_sigma_per_m = 0.02;    ///< Translation noise per axis, metres per metre moved.
-  double rot_sigma_deg_per_m = 0.8;   ///< Rotation noise per axis, degrees per metre moved.
-  double rot_sigma_deg_per_rad = 1.5; ///< Rotation noise per axis, degrees per radian turned.
-  double scale_sigma = 0.01;          ///< Sigma of the constant scale error (1 + e).
+  double trans_sigma_per_m = 0.02;     ///< Translation noise per axis, metres per metre moved.
+  double rot_sigma_deg_per_m = 0.8;    ///< Rotation noise per axis, degrees per metre moved.
+  double rot_sigma_deg_per_rad = 1.5;  ///< Rotation noise per axis, degrees per radian turned.
+  double scale_sigma = 0.01;           ///< Sigma of the constant scale error (1 + e).
 
   /// Throws std::invalid_argument for negative sigmas.
   void Validate() const;
@@ -90,7 +90,7 @@ std::vector<Eigen::Isometry3d> SimulateOdometry(
 
 /// Camera-to-world pose at `eye` looking along yaw/pitch (radians; yaw from +x about z, pitch
 /// up positive) with roll `roll_rad` about the optical axis; camera x right, y down, z forward.
-Eigen::Isometry3d PoseFromYawPitchRoll(const Eigen::Vector3d& eye, double yaw_rad,
-                                       double pitch_rad, double roll_rad);
+Eigen::Isometry3d PoseFromYawPitchRoll(const Eigen::Vector3d& eye, double yaw_rad, double pitch_rad,
+                                       double roll_rad);
 
 }  // namespace strux::synth

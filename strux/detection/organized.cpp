@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <numeric>
 #include <vector>
 
@@ -89,12 +90,12 @@ bool FitWork(const PlaneStats& s, WorkPlane* out) {
 
 /// One region being grown.
 struct Region {
-  PlaneStats stats;          ///< Sums of the region's cells (and later refined pixels).
-  WorkPlane plane;           ///< Current fit.
-  double count_at_fit = 0;   ///< stats.count when `plane` was fitted.
+  PlaneStats stats;         ///< Sums of the region's cells (and later refined pixels).
+  WorkPlane plane;          ///< Current fit.
+  double count_at_fit = 0;  ///< stats.count when `plane` was fitted.
   std::vector<int32_t> cells;
-  int parent = -1;           ///< Union-find parent during region merging (-1 = root).
-  int merged_into = -1;      ///< Region this one was folded into (-1 = none).
+  int parent = -1;       ///< Union-find parent during region merging (-1 = root).
+  int merged_into = -1;  ///< Region this one was folded into (-1 = none).
   bool alive = true;
 };
 
@@ -114,8 +115,8 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
                                            OrganizedScratch& s) {
   const int W = depth.width(), H = depth.height();
   const int st = pre.stride_px;
-  const int sw = (W + st - 1) / st, sh = (H + st - 1) / st;  // sampled grid
-  const int cs = cfg.cell_size_px / st;                       // cell edge, sampled pixels
+  const int sw = (W + st - 1) / st, sh = (H + st - 1) / st;    // sampled grid
+  const int cs = cfg.cell_size_px / st;                        // cell edge, sampled pixels
   const int gw = (sw + cs - 1) / cs, gh = (sh + cs - 1) / cs;  // cell grid
   const int ncells = gw * gh;
   const NoiseModel noise{static_cast<float>(cfg.noise_a_m), static_cast<float>(cfg.noise_b_per_m),
@@ -129,7 +130,8 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
   s.z.resize(static_cast<size_t>(sw) * sh);
   s.sums.assign(ncells, CellSums{0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
   const float inv_scale = static_cast<float>(1.0 / depth.depth_scale);
-  const float zmin = static_cast<float>(pre.min_depth_m), zmax = static_cast<float>(pre.max_depth_m);
+  const float zmin = static_cast<float>(pre.min_depth_m),
+              zmax = static_cast<float>(pre.max_depth_m);
   const float rmin2 = zmin * zmin, rmax2 = zmax * zmax;
   const uint16_t* raw = depth.raw.data.data();
   for (int j = 0; j < sh; ++j) {
@@ -271,13 +273,20 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
     s.smooth_normal = s.cell_normal;
     for (const int32_t c : s.order) s.seed_score[c] = s.cell_mse[c];
   }
-  std::sort(s.order.begin(), s.order.end(), [&](int32_t a, int32_t b) {
-    return s.seed_score[a] < s.seed_score[b] || (s.seed_score[a] == s.seed_score[b] && a < b);
-  });
+  // Sort by (score, cell) packed into one integer key: non-negative floats order like their bit
+  // patterns, and the cell index breaks ties deterministically.
+  s.sort_keys.resize(s.order.size());
+  for (size_t k = 0; k < s.order.size(); ++k) {
+    uint32_t bits;
+    const float score = std::max(0.0f, s.seed_score[s.order[k]]);
+    std::memcpy(&bits, &score, sizeof bits);
+    s.sort_keys[k] = (static_cast<uint64_t>(bits) << 32) | static_cast<uint32_t>(s.order[k]);
+  }
+  std::sort(s.sort_keys.begin(), s.sort_keys.end());
+  for (size_t k = 0; k < s.order.size(); ++k) {
+    s.order[k] = static_cast<int32_t>(s.sort_keys[k] & 0xffffffffu);
+  }
 
-#ifdef STRUX_DETECTION_DEBUG
-  STRUX_DETECTION_DEBUG(s, gw, gh);
-#endif
   // ---- 3. Seeded region growing over the 4-neighbour cell graph (explicit queue). ----
   s.label.assign(ncells, -1);
   s.seeded.assign(ncells, 0);
@@ -290,8 +299,9 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
     const float* cv = &s.cell_cov[6 * static_cast<size_t>(c)];
     const float* m = &s.cell_mean[3 * static_cast<size_t>(c)];
     const Eigen::Vector3f& n = p.n;
-    const float var = n.x() * n.x() * cv[0] + n.y() * n.y() * cv[3] + n.z() * n.z() * cv[5] +
-                      2.0f * (n.x() * n.y() * cv[1] + n.x() * n.z() * cv[2] + n.y() * n.z() * cv[4]);
+    const float var =
+        n.x() * n.x() * cv[0] + n.y() * n.y() * cv[3] + n.z() * n.z() * cv[5] +
+        2.0f * (n.x() * n.y() * cv[1] + n.x() * n.z() * cv[2] + n.y() * n.z() * cv[4]);
     const float off = n.x() * m[0] + n.y() * m[1] + n.z() * m[2] + p.d;
     return var + off * off;
   };
@@ -366,8 +376,10 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
   // Folds every region into its union-find root and refits the roots.
   auto apply_merges = [&]() {
     bool any = false;
+    std::vector<int> roots(regions.size());
+    for (int r = 0; r < static_cast<int>(regions.size()); ++r) roots[r] = FindRoot(regions, r);
     for (int r = 0; r < static_cast<int>(regions.size()); ++r) {
-      const int root = FindRoot(regions, r);
+      const int root = roots[r];
       if (root == r) continue;
       Region& dst = regions[root];
       Region& src = regions[r];
@@ -417,8 +429,10 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
     for (size_t r = 0; r < regions.size(); ++r) {
       if (!regions[r].alive) continue;
       const Eigen::Vector3d c = regions[r].stats.sum / regions[r].stats.count;
-      const int i = std::clamp(static_cast<int>((camera.fx * c.x() / c.z() + camera.cx) / st), 0, sw - 1);
-      const int j = std::clamp(static_cast<int>((camera.fy * c.y() / c.z() + camera.cy) / st), 0, sh - 1);
+      const int i =
+          std::clamp(static_cast<int>((camera.fx * c.x() / c.z() + camera.cx) / st), 0, sw - 1);
+      const int j =
+          std::clamp(static_cast<int>((camera.fy * c.y() / c.z() + camera.cy) / st), 0, sh - 1);
       centre_cell[r] = (j / cs) * gw + i / cs;
     }
     // True when every cell on the straight cell-grid path between the two centroids is empty,
@@ -463,7 +477,8 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
   // cells next to a region join it when their points lie within the noise of its plane (their
   // own normals, unreliable far away, only need to be within twice the merge angle). ----
   if (cfg.regrow && !regions.empty()) {
-    const float cos_regrow = static_cast<float>(std::cos(std::min(89.0, 2.0 * cfg.merge_angle_deg) * M_PI / 180.0));
+    const float cos_regrow =
+        static_cast<float>(std::cos(std::min(89.0, 2.0 * cfg.merge_angle_deg) * M_PI / 180.0));
     for (int r = 0; r < static_cast<int>(regions.size()); ++r) {
       Region& R = regions[r];
       if (!R.alive) continue;
@@ -492,9 +507,6 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
     }
   }
 
-#ifdef STRUX_DETECTION_DEBUG2
-  STRUX_DETECTION_DEBUG2(s);
-#endif
   // ---- 5. Pixel-level refinement of unassigned cells bordering a plane. ----
   // Refined pixels are recorded in s.pixel_region (written only inside refined cells).
   s.refined.assign(ncells, 0);
@@ -577,6 +589,21 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
     const int ncand = static_cast<int>(cand.size());
     for (int c = 0; c < ncells && ncand > 0; ++c) {
       if (s.label[c] >= 0 || s.sums[c].n < 1.0f) continue;
+      // Planes that can hold a point of this cell: the cell's mean is within the largest
+      // tolerance plus ~2.5 standard deviations of its spread from the plane.
+      const CellSums& cc = s.sums[c];
+      const float inv = 1.0f / cc.n;
+      const Eigen::Vector3f m(cc.sx * inv, cc.sy * inv, cc.sz * inv);
+      const float spread2 = std::max(0.0f, (cc.sxx + cc.syy + cc.szz) * inv - m.squaredNorm());
+      const float reach = 2.5f * std::sqrt(spread2) + complete_k * noise.Sigma(m.z()) * 2.0f;
+      int local[32];
+      int nlocal = 0;
+      for (int k = 0; k < ncand; ++k) {
+        const float dist =
+            pn[4 * k] * m.x() + pn[4 * k + 1] * m.y() + pn[4 * k + 2] * m.z() + pn[4 * k + 3];
+        if (std::abs(dist) < reach) local[nlocal++] = k;
+      }
+      if (nlocal == 0) continue;
       const bool was_refined = s.refined[c] != 0;
       s.refined[c] = 1;
       const int gx = c % gw, gy = c / gw;
@@ -593,8 +620,10 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
           const float x = s.x_of_col[i] * z, y = yf * z;
           float best_d = complete_k * noise.Sigma(z);
           int best = -1;
-          for (int k = 0; k < ncand; ++k) {
-            const float dist = std::abs(pn[4 * k] * x + pn[4 * k + 1] * y + pn[4 * k + 2] * z + pn[4 * k + 3]);
+          for (int t = 0; t < nlocal; ++t) {
+            const int k = local[t];
+            const float dist =
+                std::abs(pn[4 * k] * x + pn[4 * k + 1] * y + pn[4 * k + 2] * z + pn[4 * k + 3]);
             if (dist < best_d) {
               best_d = dist;
               best = k;

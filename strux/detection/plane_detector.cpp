@@ -39,8 +39,7 @@ void OrganizedConfig::Validate() const {
   Require(Finite(planarity_sigma_factor) && planarity_sigma_factor > 0.0,
           "organized.planarity_sigma_factor", "must be > 0");
   Require(Finite(noise_a_m) && noise_a_m > 0.0, "organized.noise_a_m", "must be > 0");
-  Require(Finite(noise_b_per_m) && noise_b_per_m >= 0.0, "organized.noise_b_per_m",
-          "must be >= 0");
+  Require(Finite(noise_b_per_m) && noise_b_per_m >= 0.0, "organized.noise_b_per_m", "must be >= 0");
   Require(Finite(noise_z0_m), "organized.noise_z0_m", "must be finite");
   Require(Finite(merge_angle_deg) && merge_angle_deg > 0.0 && merge_angle_deg < 90.0,
           "organized.merge_angle_deg", "must be in (0, 90)");
@@ -54,8 +53,8 @@ void OrganizedConfig::Validate() const {
           "organized.region_merge_angle_deg", "must be in [0, 90)");
   Require(Finite(region_merge_offset_m) && region_merge_offset_m >= 0.0,
           "organized.region_merge_offset_m", "must be >= 0");
-  Require(Finite(refine_sigma_factor) && refine_sigma_factor > 0.0,
-          "organized.refine_sigma_factor", "must be > 0");
+  Require(Finite(refine_sigma_factor) && refine_sigma_factor > 0.0, "organized.refine_sigma_factor",
+          "must be > 0");
   Require(Finite(complete_sigma_factor) && complete_sigma_factor > 0.0,
           "organized.complete_sigma_factor", "must be > 0");
   Require(min_region_cells >= 1, "organized.min_region_cells", "must be >= 1");
@@ -63,8 +62,8 @@ void OrganizedConfig::Validate() const {
 }
 
 void RansacConfig::Validate() const {
-  Require(Finite(distance_threshold_m) && distance_threshold_m > 0.0,
-          "ransac.distance_threshold_m", "must be > 0");
+  Require(Finite(distance_threshold_m) && distance_threshold_m > 0.0, "ransac.distance_threshold_m",
+          "must be > 0");
   Require(max_iterations >= 1, "ransac.max_iterations", "must be >= 1");
   Require(Finite(confidence) && confidence > 0.0 && confidence < 1.0, "ransac.confidence",
           "must be in (0, 1)");
@@ -72,6 +71,7 @@ void RansacConfig::Validate() const {
   Require(min_inliers >= 3, "ransac.min_inliers", "must be >= 3");
   Require(score_sample_size == 0 || score_sample_size >= 16, "ransac.score_sample_size",
           "must be 0 (all points) or >= 16");
+  Require(local_sampling_radius >= 0, "ransac.local_sampling_radius", "must be >= 0 (0 = off)");
   Require(connectivity_radius >= 1 && connectivity_radius <= 8, "ransac.connectivity_radius",
           "must be in [1, 8]");
   Require(Finite(connectivity_max_gap_m) && connectivity_max_gap_m > 0.0,

@@ -86,7 +86,7 @@ struct OrganizedConfig {
   bool regrow = true;
   /// Region merging: maximum angle between two adjacent regions on the same plane, degrees.
   double region_merge_angle_deg = 8.0;
-  /// Region merging: maximum centroid-to-other-plane distance of two adjacent regions, metres.
+  /// Region merging: maximum centroid-to-other-plane distance of two same-plane regions, metres.
   double region_merge_offset_m = 0.04;
   /// Region merging: also merge same-plane regions separated only by occluders in front of the
   /// plane (e.g. the floor seen on both sides of a chair).
@@ -138,17 +138,22 @@ struct RansacConfig {
   /// Inlier threshold epsilon: point-to-plane distance, metres.
   double distance_threshold_m = 0.02;
   /// Upper bound on RANSAC iterations per plane.
-  int max_iterations = 400;
+  int max_iterations = 200;
   /// Probability of drawing at least one all-inlier sample; sets the adaptive iteration count.
   double confidence = 0.995;
   /// Stop after this many planes have been extracted (before the connectivity split).
-  int max_planes = 12;
+  int max_planes = 20;
   /// A reported plane (or connected piece) has at least this many inlier points.
   int min_inliers = 300;
   /// Hypotheses are scored on at most this many randomly chosen remaining points (0 = all).
   int score_sample_size = 1500;
+  /// Local sampling: the 2nd and 3rd sample points are drawn within this many sampled-grid steps
+  /// of the first (NAPSAC-style; finds small planes with fewer draws). 0 = uniform (classic).
+  int local_sampling_radius = 20;
   /// Split each plane's inliers into connected pieces on the sampled image grid.
   bool split_connected = true;
+  /// Connectivity: inliers of pieces below min_inliers return to the pool for later planes.
+  bool return_fragments = true;
   /// Connectivity: neighbours on the sampled grid within this many grid steps are adjacent.
   int connectivity_radius = 1;
   /// Connectivity: adjacent inliers farther apart than this in 3D are not connected, metres.
@@ -166,7 +171,9 @@ struct RansacConfig {
     v("max_planes", self.max_planes);
     v("min_inliers", self.min_inliers);
     v("score_sample_size", self.score_sample_size);
+    v("local_sampling_radius", self.local_sampling_radius);
     v("split_connected", self.split_connected);
+    v("return_fragments", self.return_fragments);
     v("connectivity_radius", self.connectivity_radius);
     v("connectivity_max_gap_m", self.connectivity_max_gap_m);
     v("seed", self.seed);

@@ -32,7 +32,9 @@ class Rng {
     return static_cast<uint32_t>((state_ * 0x2545F4914F6CDD1Dull) >> 32);
   }
   /// Uniform integer in [0, n).
-  uint32_t Below(uint32_t n) { return static_cast<uint32_t>((static_cast<uint64_t>(Next()) * n) >> 32); }
+  uint32_t Below(uint32_t n) {
+    return static_cast<uint32_t>((static_cast<uint64_t>(Next()) * n) >> 32);
+  }
 
  private:
   uint64_t state_;
@@ -56,6 +58,22 @@ bool PlaneFrom3(const RansacScratch& s, int a, int b, int c, Hypothesis* h) {
   h->nz = nz * inv;
   h->d = -(h->nx * s.x[a] + h->ny * s.y[a] + h->nz * s.z[a]);
   return true;
+}
+
+/// A random not-yet-assigned point within `radius` grid steps of point `a`, or -1 after a few
+/// misses.
+int LocalPoint(const RansacScratch& s, Rng& rng, int a, int radius, int sw, int sh) {
+  const int g = s.grid_of_point[a];
+  const int gi = g % sw, gj = g / sw;
+  const uint32_t span = static_cast<uint32_t>(2 * radius + 1);
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    const int i = gi + static_cast<int>(rng.Below(span)) - radius;
+    const int j = gj + static_cast<int>(rng.Below(span)) - radius;
+    if (i < 0 || j < 0 || i >= sw || j >= sh) continue;
+    const int32_t q = s.point_of_grid[j * sw + i];
+    if (q >= 0 && q != a && s.stamp[q] < 0) return q;
+  }
+  return -1;
 }
 
 /// Counts subset points within `eps` of `h`, giving up (returning a value <= best) as soon as
@@ -83,11 +101,17 @@ int ScoreSubset(const RansacScratch& s, const Hypothesis& h, float eps, int best
 PlaneStats CollectInliers(RansacScratch& s, const Eigen::Vector3f& n, float d, float eps) {
   s.inliers.clear();
   double c = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
-  for (const int32_t i : s.remaining) {
-    const float dist = n.x() * s.x[i] + n.y() * s.y[i] + n.z() * s.z[i] + d;
-    if (std::abs(dist) >= eps) continue;
-    s.inliers.push_back(i);
-    const double x = s.x[i], y = s.y[i], z = s.z[i];
+  const size_t nrem = s.remaining.size();
+  // Distances over the compacted coordinates of the remaining points (sequential, vectorized).
+  s.mask.resize(nrem);
+  for (size_t k = 0; k < nrem; ++k) {
+    const float dist = n.x() * s.rx[k] + n.y() * s.ry[k] + n.z() * s.rz[k] + d;
+    s.mask[k] = std::abs(dist) < eps ? 1 : 0;
+  }
+  for (size_t k = 0; k < nrem; ++k) {
+    if (!s.mask[k]) continue;
+    s.inliers.push_back(s.remaining[k]);
+    const double x = s.rx[k], y = s.ry[k], z = s.rz[k];
     c += 1;
     sx += x;
     sy += y;
@@ -123,7 +147,8 @@ std::vector<DetectedPlane> DetectRansac(const DepthImage& depth, const PinholeCa
   s.grid_of_point.clear();
   s.point_of_grid.assign(static_cast<size_t>(sw) * sh, -1);
   const float inv_scale = static_cast<float>(1.0 / depth.depth_scale);
-  const float zmin = static_cast<float>(pre.min_depth_m), zmax = static_cast<float>(pre.max_depth_m);
+  const float zmin = static_cast<float>(pre.min_depth_m),
+              zmax = static_cast<float>(pre.max_depth_m);
   const float fxi = static_cast<float>(1.0 / camera.fx), fyi = static_cast<float>(1.0 / camera.fy);
   const float cx = static_cast<float>(camera.cx), cy = static_cast<float>(camera.cy);
   for (int j = 0; j < sh; ++j) {
@@ -186,6 +211,9 @@ std::vector<DetectedPlane> DetectRansac(const DepthImage& depth, const PinholeCa
   for (int i = 0; i < npts; ++i) s.point_of_grid[s.grid_of_point[i]] = i;
   s.remaining.resize(npts);
   for (int i = 0; i < npts; ++i) s.remaining[i] = i;
+  s.rx = s.x;
+  s.ry = s.y;
+  s.rz = s.z;
   s.stamp.assign(npts, -1);
   s.visited.assign(npts, -1);
   s.piece.resize(npts);
@@ -197,6 +225,7 @@ std::vector<DetectedPlane> DetectRansac(const DepthImage& depth, const PinholeCa
   const double log_fail = std::log(1.0 - cfg.confidence);
   const float gap2 = static_cast<float>(cfg.connectivity_max_gap_m * cfg.connectivity_max_gap_m);
   const int rad = cfg.connectivity_radius;
+  const int local = cfg.local_sampling_radius;
   for (int round = 0; round < cfg.max_planes; ++round) {
     const int nrem = static_cast<int>(s.remaining.size());
     if (nrem < cfg.min_inliers || nrem < 3) break;
@@ -206,18 +235,27 @@ std::vector<DetectedPlane> DetectRansac(const DepthImage& depth, const PinholeCa
     s.sy.resize(m);
     s.sz.resize(m);
     for (int k = 0; k < m; ++k) {
-      const int32_t i = m == nrem ? s.remaining[k] : s.remaining[rng.Below(nrem)];
-      s.sx[k] = s.x[i];
-      s.sy[k] = s.y[i];
-      s.sz[k] = s.z[i];
+      const uint32_t r = m == nrem ? static_cast<uint32_t>(k) : rng.Below(nrem);
+      s.sx[k] = s.rx[r];
+      s.sy[k] = s.ry[r];
+      s.sz[k] = s.rz[r];
     }
     int best = 0;
     Hypothesis best_h;
     long max_it = cfg.max_iterations;
     for (long it = 0; it < max_it; ++it) {
       const int a = s.remaining[rng.Below(nrem)];
-      const int b = s.remaining[rng.Below(nrem)];
-      const int c = s.remaining[rng.Below(nrem)];
+      int b, c;
+      if (local > 0) {
+        // NAPSAC-style local sampling: the other two points come from a's image neighbourhood,
+        // so small planes (a floor strip) are hit with far fewer draws than uniform sampling.
+        b = LocalPoint(s, rng, a, local, sw, sh);
+        c = LocalPoint(s, rng, a, local, sw, sh);
+        if (b < 0 || c < 0) continue;
+      } else {
+        b = s.remaining[rng.Below(nrem)];
+        c = s.remaining[rng.Below(nrem)];
+      }
       if (a == b || a == c || b == c) continue;
       Hypothesis h;
       if (!PlaneFrom3(s, a, b, c, &h)) continue;
@@ -303,16 +341,36 @@ std::vector<DetectedPlane> DetectRansac(const DepthImage& depth, const PinholeCa
       for (const int32_t i : s.inliers) {
         if (s.piece_sizes[s.piece[i]] >= cfg.min_inliers) members[s.piece[i]].push_back(i);
       }
+      bool kept_any = false;
       for (const auto& m : members) {
-        if (!m.empty()) emit(m);
+        if (m.empty()) continue;
+        emit(m);
+        kept_any = true;
+      }
+      // Fragments too small to report go back to the pool (they may belong to a smaller plane
+      // found later, e.g. floor points grazed by a plane through the cupboard plinth), unless
+      // nothing was kept, which would only redraw the same plane.
+      if (kept_any && cfg.return_fragments) {
+        for (const int32_t i : s.inliers) {
+          if (s.piece_sizes[s.piece[i]] < cfg.min_inliers) s.stamp[i] = -1;
+        }
       }
     }
-    // Remove this round's inliers (kept pieces and dropped fragments alike).
+    // Remove this round's assigned inliers.
     size_t out = 0;
-    for (const int32_t i : s.remaining) {
-      if (s.stamp[i] != round) s.remaining[out++] = i;
+    for (size_t k = 0; k < s.remaining.size(); ++k) {
+      const int32_t i = s.remaining[k];
+      if (s.stamp[i] == round) continue;
+      s.remaining[out] = i;
+      s.rx[out] = s.rx[k];
+      s.ry[out] = s.ry[k];
+      s.rz[out] = s.rz[k];
+      ++out;
     }
     s.remaining.resize(out);
+    s.rx.resize(out);
+    s.ry.resize(out);
+    s.rz.resize(out);
   }
   return planes;
 }

@@ -38,7 +38,7 @@ GeometricResult Pipeline::DetectGeometry(const RgbdFrame& frame) {
 }
 
 SemanticResult Pipeline::ExtractSemantics(const RgbdFrame& frame,
-                                          const semantics::LabelMap& labels) const {
+                                          const semantics::LabelMap& labels) {
   const auto t0 = Clock::now();
   SemanticResult s;
   s.semantic = semantic_.Extract(labels, frame.depth, frame.camera, frame.index);
@@ -54,6 +54,7 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
   r.T_world_camera = frame.T_world_camera;
   r.width = geometric.detection.width;
   r.height = geometric.detection.height;
+  r.inlier_stride_px = config_.detector.preprocess.stride_px;
   r.planes = std::move(geometric.detection.planes);
   r.has_segmentation = semantic.semantic.has_segmentation;
   r.timings.detect_ms = geometric.detect_ms;

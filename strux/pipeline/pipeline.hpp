@@ -78,6 +78,8 @@ struct FrameResult {
   std::optional<Eigen::Isometry3d> T_world_camera;  ///< Pose, when known.
   int width = 0;                                    ///< Depth width (inlier indices refer to it).
   int height = 0;                                   ///< Depth height.
+  int inlier_stride_px = 1;                         ///< Inliers are sampled every this many
+                                                    ///< pixels in u and v (detector stride).
   std::vector<DetectedPlane> planes;                ///< Stage 1: geometric planes Pi.
   std::vector<semantics::SemanticPlane> semantic_planes;  ///< Stage 2: Pi_Psi.
   bool has_segmentation = false;                    ///< False for the `none` backend.
@@ -102,9 +104,9 @@ class Pipeline {
 
   /// Stage 1 (geometric estimator) on `frame.depth`. Not thread-safe with itself.
   GeometricResult DetectGeometry(const RgbdFrame& frame);
-  /// Stage 2b (semantic planes) on a label map of the frame (empty map: `none`). Thread-safe.
-  SemanticResult ExtractSemantics(const RgbdFrame& frame,
-                                  const semantics::LabelMap& labels) const;
+  /// Stage 2b (semantic planes) on a label map of the frame (empty map: `none`). Not
+  /// thread-safe with itself (scratch buffers), but independent of DetectGeometry.
+  SemanticResult ExtractSemantics(const RgbdFrame& frame, const semantics::LabelMap& labels);
   /// Stages 3-4 on the two halves; updates the floor tracker. Call in frame order.
   FrameResult Combine(const RgbdFrame& frame, GeometricResult geometric, SemanticResult semantic);
   /// The whole pipeline on one frame, on this thread: ExtractSemantics, DetectGeometry, Combine.

@@ -52,7 +52,7 @@ class BoundedQueue {
   bool closed_ = false;
 };
 
-SemanticResult RunSemantic(const Pipeline& pipeline, semantics::Segmenter* segmenter,
+SemanticResult RunSemantic(Pipeline& pipeline, semantics::Segmenter* segmenter,
                            const RgbdFrame& frame) {
   const auto t0 = Clock::now();
   semantics::LabelMap labels;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <random>
 #include <string>
 #include <unordered_map>
@@ -13,11 +12,13 @@ namespace {
 
 /// One usable sample of the grid: a back-projected point of a building-class pixel.
 struct Sample {
-  Eigen::Vector3d p;
-  double weight;     // confidence / sigma(z)^2
-  double threshold;  // inlier band, metres
+  Eigen::Vector3f p;
+  float weight;     // confidence / sigma(z)^2
+  float threshold;  // inlier band, metres
   float confidence;
   uint16_t class_id;
+  uint16_t instance;
+  uint8_t cls;  // SemanticClass
 };
 
 bool IsBuildingClass(SemanticClass c) {
@@ -46,7 +47,7 @@ std::optional<WeightedFit> FitWeighted(const std::vector<Sample>& samples,
   double sum_w2 = 0.0, sum_conf = 0.0;
   for (const int i : idx) {
     const Sample& s = samples[static_cast<size_t>(i)];
-    stats.Add(s.p, s.weight);
+    stats.Add(s.p.cast<double>(), s.weight);
     sum_w2 += s.weight * s.weight;
     sum_conf += s.confidence;
   }
@@ -78,18 +79,33 @@ std::optional<WeightedFit> FitWeighted(const std::vector<Sample>& samples,
 
 }  // namespace
 
+struct SemanticPlaneExtractor::Scratch {
+  std::vector<int> grid;            // sample index per grid cell, -1 none
+  std::vector<Sample> samples;
+  std::vector<int> segment_of;      // segment per sample
+  std::vector<int> seg_start;       // segments as ranges of seg_members
+  std::vector<int> seg_members;
+  std::vector<int> queue;           // explicit BFS queue
+  std::vector<uint8_t> is_in;
+  std::vector<int> remaining, rest, eval, inliers;
+};
+
 SemanticPlaneExtractor::SemanticPlaneExtractor(const SemanticPlanesConfig& config,
                                                ClassMap class_map)
-    : config_(config), class_map_(std::move(class_map)) {
+    : config_(config), class_map_(std::move(class_map)), scratch_(std::make_unique<Scratch>()) {
   config_.Validate();
   class_map_.Validate();
   table_ = class_map_.Table();
 }
+SemanticPlaneExtractor::~SemanticPlaneExtractor() = default;
+SemanticPlaneExtractor::SemanticPlaneExtractor(SemanticPlaneExtractor&&) noexcept = default;
+SemanticPlaneExtractor& SemanticPlaneExtractor::operator=(SemanticPlaneExtractor&&) noexcept =
+    default;
 
 SemanticPlanesResult SemanticPlaneExtractor::Extract(const LabelMap& labels,
                                                      const DepthImage& depth,
                                                      const PinholeCamera& camera,
-                                                     uint64_t seed_salt) const {
+                                                     uint64_t seed_salt) {
   SemanticPlanesResult result;
   if (labels.empty()) return result;
   const int W = depth.width(), H = depth.height();
@@ -105,158 +121,198 @@ SemanticPlanesResult SemanticPlaneExtractor::Extract(const LabelMap& labels,
   if (has_inst && (labels.instances.width != W || labels.instances.height != H))
     throw std::invalid_argument("instance map size differs from the label map");
   result.has_segmentation = true;
+  Scratch& sc = *scratch_;
 
   // Class filtration (the paper's L_Psi) at full resolution: fusion reads it per inlier.
   result.class_image = Image<uint8_t>(W, H, 1, static_cast<uint8_t>(SemanticClass::kNone));
   const size_t n_pix = static_cast<size_t>(W) * H;
   const int num_classes = class_map_.num_classes;
   const float min_conf = static_cast<float>(config_.min_confidence);
+  const uint16_t* lab = labels.labels.data.data();
+  const float* conf = has_conf ? labels.confidence.data.data() : nullptr;
+  const SemanticClass* table = table_.data();
+  uint8_t* cls_img = result.class_image.data.data();
   for (size_t i = 0; i < n_pix; ++i) {
-    const int id = labels.labels.data[i];
+    const int id = lab[i];
     if (id >= num_classes) {
       throw std::invalid_argument("class id " + std::to_string(id) + " at pixel (" +
                                   std::to_string(i % W) + ", " + std::to_string(i / W) +
                                   ") is outside class map '" + class_map_.name + "' (ids 0.." +
                                   std::to_string(num_classes - 1) + ")");
     }
-    if (has_conf && labels.confidence.data[i] < min_conf) continue;
-    result.class_image.data[i] = static_cast<uint8_t>(table_[static_cast<size_t>(id)]);
+    const bool ok = !conf || conf[i] >= min_conf;
+    cls_img[i] = ok ? static_cast<uint8_t>(table[id]) : static_cast<uint8_t>(SemanticClass::kNone);
   }
 
   // Sample grid of building-class points.
   const int s = config_.stride_px;
   const int gw = (W + s - 1) / s, gh = (H + s - 1) / s;
-  std::vector<int> grid(static_cast<size_t>(gw) * gh, -1);  // sample index per grid cell
-  std::vector<Sample> samples;
-  std::vector<uint8_t> sample_class;
-  std::vector<uint16_t> sample_inst;
-  samples.reserve(grid.size() / 2);
+  sc.grid.assign(static_cast<size_t>(gw) * gh, -1);
+  sc.samples.clear();
+  sc.samples.reserve(sc.grid.size());
+  const float s0 = static_cast<float>(config_.noise_sigma0_m);
+  const float s2 = static_cast<float>(config_.noise_quadratic_per_m);
+  const float z0 = static_cast<float>(config_.noise_z0_m);
+  const float k_sig = static_cast<float>(config_.inlier_sigmas);
+  const float min_thr = static_cast<float>(config_.min_inlier_threshold_m);
+  const float zmin = static_cast<float>(config_.min_depth_m);
+  const float zmax = static_cast<float>(config_.max_depth_m);
+  const float fx = static_cast<float>(camera.fx), fy = static_cast<float>(camera.fy);
+  const float cx = static_cast<float>(camera.cx), cy = static_cast<float>(camera.cy);
   for (int gv = 0; gv < gh; ++gv) {
+    const int v = gv * s;
     for (int gu = 0; gu < gw; ++gu) {
-      const int u = gu * s, v = gv * s;
+      const int u = gu * s;
       const size_t i = static_cast<size_t>(v) * W + u;
-      const auto c = static_cast<SemanticClass>(result.class_image.data[i]);
+      const auto c = static_cast<SemanticClass>(cls_img[i]);
       if (!IsBuildingClass(c)) continue;
-      const double z = depth.MetresAt(i);
-      if (!(z >= config_.min_depth_m && z <= config_.max_depth_m)) continue;
-      const double dz = z - config_.noise_z0_m;
-      const double sigma = config_.noise_sigma0_m + config_.noise_quadratic_per_m * dz * dz;
-      const float conf = has_conf ? labels.confidence.data[i] : 1.0f;
-      Sample smp{camera.Backproject(u, v, z), conf / (sigma * sigma),
-                 std::max(config_.min_inlier_threshold_m, config_.inlier_sigmas * sigma), conf,
-                 labels.labels.data[i]};
-      grid[static_cast<size_t>(gv) * gw + gu] = static_cast<int>(samples.size());
-      samples.push_back(smp);
-      sample_class.push_back(static_cast<uint8_t>(c));
-      sample_inst.push_back(has_inst ? labels.instances.data[i] : 0);
+      const float z = depth.MetresAt(i);
+      if (!(z >= zmin && z <= zmax)) continue;
+      const float dz = z - z0;
+      const float sigma = s0 + s2 * dz * dz;
+      const float cf = conf ? conf[i] : 1.0f;
+      Sample smp;
+      smp.p = Eigen::Vector3f((u - cx) * z / fx, (v - cy) * z / fy, z);
+      smp.weight = cf / (sigma * sigma);
+      smp.threshold = std::max(min_thr, k_sig * sigma);
+      smp.confidence = cf;
+      smp.class_id = lab[i];
+      smp.instance = has_inst ? labels.instances.data[i] : 0;
+      smp.cls = static_cast<uint8_t>(c);
+      sc.grid[static_cast<size_t>(gv) * gw + gu] = static_cast<int>(sc.samples.size());
+      sc.samples.push_back(smp);
     }
   }
+  const std::vector<Sample>& samples = sc.samples;
+  const size_t ns = samples.size();
 
   // Segments: instances where given, else 4-connected same-class components (explicit queue),
-  // split at depth discontinuities.
-  std::vector<int> segment_of(samples.size(), -1);
-  std::vector<std::vector<int>> segments;
-  std::unordered_map<uint32_t, int> instance_segment;
-  for (size_t k = 0; k < samples.size(); ++k) {
-    if (sample_inst[k] == 0) continue;
-    const uint32_t key = (static_cast<uint32_t>(sample_inst[k]) << 8) | sample_class[k];
-    auto [it, inserted] = instance_segment.emplace(key, static_cast<int>(segments.size()));
-    if (inserted) segments.emplace_back();
-    segment_of[k] = it->second;
-    segments[static_cast<size_t>(it->second)].push_back(static_cast<int>(k));
+  // split at depth discontinuities. Each segment is a contiguous range of seg_members.
+  sc.segment_of.assign(ns, -1);
+  sc.seg_start.clear();
+  sc.seg_members.clear();
+  sc.seg_members.reserve(ns);
+  if (has_inst) {
+    std::unordered_map<uint32_t, int> seg_of_key;
+    std::vector<int> counts;
+    for (size_t k = 0; k < ns; ++k) {
+      if (samples[k].instance == 0) continue;
+      const uint32_t key = (static_cast<uint32_t>(samples[k].instance) << 8) | samples[k].cls;
+      auto [it, inserted] = seg_of_key.emplace(key, static_cast<int>(counts.size()));
+      if (inserted) counts.push_back(0);
+      ++counts[static_cast<size_t>(it->second)];
+      sc.segment_of[k] = it->second;
+    }
+    // Counting sort of the samples by segment.
+    std::vector<int> fill(counts.size() + 1, 0);
+    for (size_t g = 0; g < counts.size(); ++g) fill[g + 1] = fill[g] + counts[g];
+    sc.seg_start.assign(fill.begin(), fill.end() - 1);
+    sc.seg_members.resize(static_cast<size_t>(fill.back()));
+    for (size_t k = 0; k < ns; ++k) {
+      const int g = sc.segment_of[k];
+      if (g >= 0) sc.seg_members[static_cast<size_t>(fill[static_cast<size_t>(g)]++)] = static_cast<int>(k);
+    }
   }
-  std::deque<int> queue;
   const int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};
+  const float jump = static_cast<float>(config_.max_depth_jump_ratio);
   for (int cell = 0; cell < gw * gh; ++cell) {
-    const int k0 = grid[static_cast<size_t>(cell)];
-    if (k0 < 0 || segment_of[static_cast<size_t>(k0)] >= 0) continue;
-    const int seg = static_cast<int>(segments.size());
-    segments.emplace_back();
-    segment_of[static_cast<size_t>(k0)] = seg;
-    queue.push_back(cell);
-    while (!queue.empty()) {
-      const int c = queue.front();
-      queue.pop_front();
-      const int k = grid[static_cast<size_t>(c)];
-      segments[static_cast<size_t>(seg)].push_back(k);
+    const int k0 = sc.grid[static_cast<size_t>(cell)];
+    if (k0 < 0 || sc.segment_of[static_cast<size_t>(k0)] >= 0) continue;
+    const int seg = static_cast<int>(sc.seg_start.size());
+    sc.seg_start.push_back(static_cast<int>(sc.seg_members.size()));
+    sc.segment_of[static_cast<size_t>(k0)] = seg;
+    sc.queue.clear();
+    sc.queue.push_back(cell);
+    for (size_t head = 0; head < sc.queue.size(); ++head) {
+      const int c = sc.queue[head];
+      const int k = sc.grid[static_cast<size_t>(c)];
+      sc.seg_members.push_back(k);
+      const Sample& sk = samples[static_cast<size_t>(k)];
       const int cu = c % gw, cv = c / gw;
       for (int n = 0; n < 4; ++n) {
         const int nu = cu + du[n], nv = cv + dv[n];
         if (nu < 0 || nv < 0 || nu >= gw || nv >= gh) continue;
         const int nc = nv * gw + nu;
-        const int kn = grid[static_cast<size_t>(nc)];
-        if (kn < 0 || segment_of[static_cast<size_t>(kn)] >= 0) continue;
-        if (sample_class[static_cast<size_t>(kn)] != sample_class[static_cast<size_t>(k)]) continue;
-        if (sample_inst[static_cast<size_t>(kn)] != 0) continue;
-        const double z = samples[static_cast<size_t>(k)].p.z();
-        if (std::abs(samples[static_cast<size_t>(kn)].p.z() - z) > config_.max_depth_jump_ratio * z)
-          continue;
-        segment_of[static_cast<size_t>(kn)] = seg;
-        queue.push_back(nc);
+        const int kn = sc.grid[static_cast<size_t>(nc)];
+        if (kn < 0 || sc.segment_of[static_cast<size_t>(kn)] >= 0) continue;
+        const Sample& sn = samples[static_cast<size_t>(kn)];
+        if (sn.cls != sk.cls || sn.instance != 0) continue;
+        if (std::abs(sn.p.z() - sk.p.z()) > jump * sk.p.z()) continue;
+        sc.segment_of[static_cast<size_t>(kn)] = seg;
+        sc.queue.push_back(nc);
       }
     }
   }
+  sc.seg_start.push_back(static_cast<int>(sc.seg_members.size()));
 
   // Weighted RANSAC per segment (the paper's second RANSAC pass on L_Psi).
-  for (size_t seg = 0; seg < segments.size(); ++seg) {
-    std::vector<int> remaining = segments[seg];
-    if (static_cast<int>(remaining.size()) < config_.min_segment_samples) continue;
-    std::mt19937_64 rng(Mix(config_.seed ^ Mix(seed_salt) ^ Mix(seg + 1)));
-    const int seg_size = static_cast<int>(remaining.size());
-    const auto label = static_cast<SemanticClass>(sample_class[static_cast<size_t>(remaining[0])]);
-    const int inst = sample_inst[static_cast<size_t>(remaining[0])];
-    const int class_id = samples[static_cast<size_t>(remaining[0])].class_id;
+  sc.is_in.assign(ns, 0);
+  const size_t nseg = sc.seg_start.size() - 1;
+  for (size_t seg = 0; seg < nseg; ++seg) {
+    const int b = sc.seg_start[seg], e = sc.seg_start[seg + 1];
+    if (e - b < config_.min_segment_samples) continue;
+    std::vector<int>& remaining = sc.remaining;
+    remaining.assign(sc.seg_members.begin() + b, sc.seg_members.begin() + e);
+    std::mt19937 rng(static_cast<uint32_t>(Mix(config_.seed ^ Mix(seed_salt) ^ Mix(seg + 1))));
+    const int seg_size = e - b;
+    const Sample& first = samples[static_cast<size_t>(remaining[0])];
+    const auto label = static_cast<SemanticClass>(first.cls);
     for (int round = 0; round < config_.max_planes_per_segment; ++round) {
       const int n = static_cast<int>(remaining.size());
       if (n < std::max(config_.min_plane_samples, 3)) break;
       std::uniform_int_distribution<int> pick(0, n - 1);
-      std::vector<int> eval;
+      std::vector<int>& eval = sc.eval;
+      eval.clear();
       if (n <= config_.ransac_eval_samples) {
         eval = remaining;
       } else {
-        eval.reserve(static_cast<size_t>(config_.ransac_eval_samples));
-        for (int e = 0; e < config_.ransac_eval_samples; ++e)
+        for (int q = 0; q < config_.ransac_eval_samples; ++q)
           eval.push_back(remaining[static_cast<size_t>(pick(rng))]);
       }
-      double best_score = -1.0;
-      Plane best;
+      float best_score = -1.0f;
+      Eigen::Vector3f best_n = Eigen::Vector3f::UnitZ();
+      float best_d = 0.0f;
       for (int it = 0; it < config_.ransac_iterations; ++it) {
-        const Eigen::Vector3d& a = samples[static_cast<size_t>(remaining[pick(rng)])].p;
-        const Eigen::Vector3d& b = samples[static_cast<size_t>(remaining[pick(rng)])].p;
-        const Eigen::Vector3d& c = samples[static_cast<size_t>(remaining[pick(rng)])].p;
-        const Eigen::Vector3d nrm = (b - a).cross(c - a);
-        if (nrm.norm() < 1e-9) continue;
-        const Plane h = Plane::FromPointNormal(a, nrm);
-        double score = 0.0;
-        for (const int e : eval) {
-          const Sample& smp = samples[static_cast<size_t>(e)];
-          if (std::abs(h.SignedDistance(smp.p)) <= smp.threshold) score += smp.weight;
+        const Eigen::Vector3f& a = samples[static_cast<size_t>(remaining[pick(rng)])].p;
+        const Eigen::Vector3f& bb = samples[static_cast<size_t>(remaining[pick(rng)])].p;
+        const Eigen::Vector3f& c = samples[static_cast<size_t>(remaining[pick(rng)])].p;
+        Eigen::Vector3f nrm = (bb - a).cross(c - a);
+        const float len = nrm.norm();
+        if (len < 1e-6f) continue;
+        nrm /= len;
+        const float d = -nrm.dot(a);
+        float score = 0.0f;
+        for (const int q : eval) {
+          const Sample& smp = samples[static_cast<size_t>(q)];
+          if (std::abs(nrm.dot(smp.p) + d) <= smp.threshold) score += smp.weight;
         }
         if (score > best_score) {
           best_score = score;
-          best = h;
+          best_n = nrm;
+          best_d = d;
         }
       }
-      if (best_score <= 0.0) break;
+      if (best_score <= 0.0f) break;
       // Inliers of the best hypothesis, weighted refit, one more inlier pass with the refit.
-      std::vector<int> inliers;
+      std::vector<int>& inliers = sc.inliers;
       std::optional<WeightedFit> wf;
       for (int pass = 0; pass < 2; ++pass) {
         inliers.clear();
         for (const int k : remaining) {
           const Sample& smp = samples[static_cast<size_t>(k)];
-          if (std::abs(best.SignedDistance(smp.p)) <= smp.threshold) inliers.push_back(k);
+          if (std::abs(best_n.dot(smp.p) + best_d) <= smp.threshold) inliers.push_back(k);
         }
         if (static_cast<int>(inliers.size()) < config_.min_plane_samples) break;
         wf = FitWeighted(samples, inliers);
         if (!wf) break;
-        best = wf->fit.plane;
+        best_n = wf->fit.plane.normal.cast<float>();
+        best_d = static_cast<float>(wf->fit.plane.d);
       }
       if (!wf || static_cast<int>(inliers.size()) < config_.min_plane_samples) break;
       SemanticPlane sp;
       sp.label = label;
-      sp.class_id = class_id;
-      sp.instance_id = inst;
+      sp.class_id = first.class_id;
+      sp.instance_id = first.instance;
       sp.plane_cam = wf->fit.plane;
       sp.centroid_cam = wf->fit.centroid;
       sp.normal_std_deg = wf->normal_std_deg;
@@ -265,13 +321,13 @@ SemanticPlanesResult SemanticPlaneExtractor::Extract(const LabelMap& labels,
       sp.inlier_samples = static_cast<int>(inliers.size());
       sp.mean_confidence = wf->mean_confidence;
       result.planes.push_back(sp);
-      // Remove the inliers and look for a second plane in the rest of the segment.
-      std::vector<uint8_t> is_in(samples.size(), 0);
-      for (const int k : inliers) is_in[static_cast<size_t>(k)] = 1;
-      std::vector<int> rest;
+      // Remove the inliers and look for another plane in the rest of the segment.
+      for (const int k : inliers) sc.is_in[static_cast<size_t>(k)] = 1;
+      sc.rest.clear();
       for (const int k : remaining)
-        if (!is_in[static_cast<size_t>(k)]) rest.push_back(k);
-      remaining.swap(rest);
+        if (!sc.is_in[static_cast<size_t>(k)]) sc.rest.push_back(k);
+      for (const int k : inliers) sc.is_in[static_cast<size_t>(k)] = 0;
+      remaining.swap(sc.rest);
     }
   }
   return result;

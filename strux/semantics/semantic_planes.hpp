@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -95,24 +96,30 @@ struct SemanticPlanesResult {
 
 /// Class filtration + weighted RANSAC per segment. Segments are instances (when the label map
 /// has an instance map) or 4-connected components of one building class on the sample grid.
+/// Keeps scratch buffers between calls (no per-frame allocation), so use one instance per thread.
 class SemanticPlaneExtractor {
  public:
   /// Validates `config` and `class_map` (std::invalid_argument).
   SemanticPlaneExtractor(const SemanticPlanesConfig& config, ClassMap class_map);
+  ~SemanticPlaneExtractor();
+  SemanticPlaneExtractor(SemanticPlaneExtractor&&) noexcept;
+  SemanticPlaneExtractor& operator=(SemanticPlaneExtractor&&) noexcept;
 
   /// Extracts labelled planes. `labels` must be empty or of the depth image's size (else
   /// std::invalid_argument); a class id outside the class map throws std::invalid_argument naming
   /// the pixel and the map. `seed_salt` (e.g. the frame index) makes RANSAC deterministic per
   /// frame. An empty `labels` gives an empty result with has_segmentation == false.
   SemanticPlanesResult Extract(const LabelMap& labels, const DepthImage& depth,
-                               const PinholeCamera& camera, uint64_t seed_salt = 0) const;
+                               const PinholeCamera& camera, uint64_t seed_salt = 0);
 
   const ClassMap& class_map() const { return class_map_; }
 
  private:
+  struct Scratch;
   SemanticPlanesConfig config_;
   ClassMap class_map_;
   std::vector<SemanticClass> table_;
+  std::unique_ptr<Scratch> scratch_;
 };
 
 }  // namespace strux::semantics

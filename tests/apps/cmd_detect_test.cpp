@@ -148,6 +148,24 @@ TEST_F(DetectCommand, WritesOneRecordPerFrameWithWorldPlanes) {
   EXPECT_EQ(ReadJsonl(out_ + "/planes.jsonl").size(), static_cast<size_t>(kFrames));
 }
 
+TEST_F(DetectCommand, ProgressBarOnlyOnATerminal) {
+  // util-linux `script` runs the command on a pseudo-terminal.
+  if (!fs::exists("/usr/bin/script")) GTEST_SKIP() << "no /usr/bin/script";
+  const std::string log = tmp_.str() + "/tty.txt";
+  auto run = [&](const std::string& extra) {
+    const std::string cmd = "/usr/bin/script -qec \"'" + std::string(STRUX_BINARY_DIR) +
+                            "/bin/strux' " + Base() + extra + "\" /dev/null >'" + log +
+                            "' 2>&1 </dev/null";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return Slurp(log);
+  };
+  const std::string tty = run("");
+  EXPECT_NE(tty.find("frames/s"), std::string::npos) << tty;
+  EXPECT_NE(tty.find("6/6"), std::string::npos) << tty;
+  const std::string quiet = run(" --quiet");
+  EXPECT_EQ(quiet.find("frames/s"), std::string::npos) << quiet;
+}
+
 TEST_F(DetectCommand, FramesAndStrideSelectSequenceIndices) {
   RunResult r = RunStrux(tmp_, Base() + " --frames 1:5 --stride 2");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -12,14 +12,13 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <opencv2/imgcodecs.hpp>
 
 #include "strux/geometry/frame.hpp"
 #include "strux/geometry/plane.hpp"
@@ -42,7 +41,6 @@ inline std::vector<double> ReadNumbers(const std::string& path, size_t count) {
 }
 
 }  // namespace redkitchen_detail
-
 
 /// Loads every frame-NNNNNN.{depth,color,pose} triple of a 7-Scenes folder `dir` (sorted by
 /// name) with depth scale 1000 and the K of camera-intrinsics.txt (fx = fy = 585, cx = 320,
@@ -96,7 +94,8 @@ inline std::optional<std::vector<RgbdFrame>> LoadRedkitchen(const std::string& d
     f.depth.raw = Image<uint16_t>(depth.cols, depth.rows);
     for (int v = 0; v < depth.rows; ++v) {
       const uint16_t* row = depth.ptr<uint16_t>(v);
-      std::copy(row, row + depth.cols, f.depth.raw.data.begin() + static_cast<size_t>(v) * depth.cols);
+      std::copy(row, row + depth.cols,
+                f.depth.raw.data.begin() + static_cast<size_t>(v) * depth.cols);
     }
     f.camera = camera;
     f.camera.width = depth.cols;
@@ -137,9 +136,9 @@ namespace redkitchen_detail {
 /// RANSAC over `pts` (scoring every `score_stride`-th point) for the plane with the most inliers
 /// within `threshold_m` whose normal lies within `cone_deg` of `axis`; normal returned toward
 /// `axis`. Returns the inlier count of the scored subset (0 when nothing qualified).
-inline size_t RansacPlaneInCone(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& axis,
-                                double cone_deg, double threshold_m, int iterations,
-                                size_t score_stride, Plane* best) {
+inline size_t RansacPlaneInCone(const std::vector<Eigen::Vector3d>& pts,
+                                const Eigen::Vector3d& axis, double cone_deg, double threshold_m,
+                                int iterations, size_t score_stride, Plane* best) {
   std::mt19937 rng(12345);
   std::uniform_int_distribution<size_t> pick(0, pts.size() - 1);
   size_t best_count = 0;
@@ -279,7 +278,8 @@ inline Plane ReferenceFloorWorld(const std::vector<RgbdFrame>& frames) {
     }
     PlaneStats stats;
     for (size_t i = 0; i < pts.size(); ++i) {
-      if (std::abs(floor.SignedDistance(pts[i])) < band) stats.Add(pts[i], 1.0 / per_frame[frame_of[i]]);
+      if (std::abs(floor.SignedDistance(pts[i])) < band)
+        stats.Add(pts[i], 1.0 / per_frame[frame_of[i]]);
     }
     const auto fit = stats.Fit();
     if (!fit) break;

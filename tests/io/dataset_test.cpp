@@ -238,6 +238,12 @@ TEST(IclDataset, DefaultsAndAutoDetection) {
   EXPECT_DOUBLE_EQ(icl->Camera().fy, -480.0);
   EXPECT_DOUBLE_EQ(icl->Camera().cx, 319.5);
   EXPECT_DOUBLE_EQ(icl->Camera().cy, 239.5);
+  // ICL-NUIM ships its TUM-format ground truth as a single *.gt.freiburg file.
+  WriteText(dir + "/livingRoom0.gt.freiburg", "0 0 0 0 0 0 0 1\n5 1 0 0 0 0 0 1\n");
+  const auto with_gt = OpenDataset("icl:" + dir);
+  const RgbdFrame f = with_gt->Read(0);
+  ASSERT_TRUE(f.T_world_camera.has_value());
+  EXPECT_NEAR(f.T_world_camera->translation().x(), 1.0 / 5.0, 1e-9);  // t = 1.0
   // A bare folder is recognized by its layout (TUM here).
   const auto bare = OpenDataset(dir);
   EXPECT_EQ(bare->size(), 2u);

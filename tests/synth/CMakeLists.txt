@@ -5,7 +5,7 @@ strux_add_test(NAME synth_tests
   LIBS strux::synth)
 if(TARGET strux::io)
   strux_add_test(NAME synth_io_tests SOURCES synth_io_test.cpp
-    LIBS strux::synth_io strux::io opencv_core opencv_imgcodecs)
+    LIBS strux::synth_io strux::io)
 endif()
 
 # Render-speed benchmark (not a test; run it pinned to one core with taskset -c 0).

@@ -1,6 +1,7 @@
+#include "synth/ground_truth.hpp"
+
 #include <gtest/gtest.h>
 
-#include "synth/ground_truth.hpp"
 #include "synth/presets.hpp"
 #include "synth/renderer.hpp"
 #include "synth/seg_noise.hpp"
@@ -42,7 +43,8 @@ TEST(SynthGroundTruth, VisibleComponentsFromInstances) {
   }
   EXPECT_LE(total, static_cast<int>(f.frame.instance.pixels()));
   // Types filter.
-  for (const auto& v : VisibleComponents(f.scene.ground_truth, f.frame.instance, f.T, 50, {"floor"}))
+  for (const auto& v :
+       VisibleComponents(f.scene.ground_truth, f.frame.instance, f.T, 50, {"floor"}))
     EXPECT_EQ(v.type, "floor");
 }
 
@@ -50,8 +52,8 @@ TEST(SynthGroundTruth, MatchingAcceptsExactAndRejectsWrongPlanes) {
   Fixture f;
   PlaneMatchConfig mc;
   mc.min_pixels = 50;
-  const auto vis = VisibleComponents(f.scene.ground_truth, f.frame.instance, f.T, mc.min_pixels,
-                                     mc.types);
+  const auto vis =
+      VisibleComponents(f.scene.ground_truth, f.frame.instance, f.T, mc.min_pixels, mc.types);
   ASSERT_GE(vis.size(), 2u);
   std::vector<DetectedPlane> exact;
   for (const auto& v : vis) exact.push_back(PlaneFor(f, v.plane_cam, v.component_id));
@@ -67,7 +69,8 @@ TEST(SynthGroundTruth, MatchingAcceptsExactAndRejectsWrongPlanes) {
   rot.normal = Eigen::AngleAxisd(15 * M_PI / 180, p0.normal.unitOrthogonal()) * p0.normal;
   wrong.push_back(PlaneFor(f, rot, vis[0].component_id));
   wrong.push_back(PlaneFor(f, Plane{p0.normal, p0.d + 0.15}, vis[0].component_id));
-  const auto none = MatchPlanesToGroundTruth(f.scene.ground_truth, f.frame.instance, f.T, wrong, mc);
+  const auto none =
+      MatchPlanesToGroundTruth(f.scene.ground_truth, f.frame.instance, f.T, wrong, mc);
   EXPECT_EQ(none.components[0].detected_index, -1);
   // 8 degrees / 8 cm is within tolerance.
   Plane near = p0;
@@ -78,8 +81,8 @@ TEST(SynthGroundTruth, MatchingAcceptsExactAndRejectsWrongPlanes) {
   EXPECT_EQ(ok.components[0].detected_index, 0);
   // With an overlap requirement, a plane whose inliers lie elsewhere does not match.
   mc.min_overlap = 0.5;
-  const auto elsewhere = MatchPlanesToGroundTruth(
-      f.scene.ground_truth, f.frame.instance, f.T, {PlaneFor(f, p0, vis[1].component_id)}, mc);
+  const auto elsewhere = MatchPlanesToGroundTruth(f.scene.ground_truth, f.frame.instance, f.T,
+                                                  {PlaneFor(f, p0, vis[1].component_id)}, mc);
   EXPECT_EQ(elsewhere.components[0].detected_index, -1);
   mc.min_overlap = 2.0;
   EXPECT_THROW(mc.Validate(), std::invalid_argument);
@@ -88,8 +91,8 @@ TEST(SynthGroundTruth, MatchingAcceptsExactAndRejectsWrongPlanes) {
 TEST(SynthSegNoise, LevelsBehave) {
   Fixture f;
   const auto& gt = f.scene.ground_truth;
-  const SegPrediction exact =
-      SimulateSegmentation(gt, f.frame.color_instance, SegNoiseParamsFor(SegNoiseLevel::kNone), 1, 0);
+  const SegPrediction exact = SimulateSegmentation(gt, f.frame.color_instance,
+                                                   SegNoiseParamsFor(SegNoiseLevel::kNone), 1, 0);
   size_t n = exact.label.data.size();
   for (size_t i = 0; i < n; ++i) {
     const GtSurface* s = gt.Surface(f.frame.color_instance.data[i]);

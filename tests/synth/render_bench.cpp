@@ -50,13 +50,15 @@ int main(int argc, char** argv) {
     const double c0 = ThreadCpuMs();
     const RenderedFrame f = renderer.Render(traj.T_world_camera[static_cast<size_t>(i)], i);
     cpu.push_back(ThreadCpuMs() - c0);
-    wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    wall.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     sink += f.depth.raw.data[static_cast<size_t>(i) % f.depth.raw.data.size()];
   }
-  std::printf("%s: %d frames 640x480, %zu surfaces: median %.2f ms wall, %.2f ms thread CPU "
-              "(min %.2f, max %.2f CPU) [%zu]\n",
-              preset.c_str(), frames, scene.surfaces.size(), Median(wall), Median(cpu),
-              *std::min_element(cpu.begin(), cpu.end()), *std::max_element(cpu.begin(), cpu.end()),
-              sink % 2);
+  std::printf(
+      "%s: %d frames 640x480, %zu surfaces: median %.2f ms wall, %.2f ms thread CPU "
+      "(min %.2f, max %.2f CPU) [%zu]\n",
+      preset.c_str(), frames, scene.surfaces.size(), Median(wall), Median(cpu),
+      *std::min_element(cpu.begin(), cpu.end()), *std::max_element(cpu.begin(), cpu.end()),
+      sink % 2);
   return 0;
 }

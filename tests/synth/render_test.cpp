@@ -88,8 +88,8 @@ TEST(SynthRender, NoisyDepthResidualsMatchTheNoiseModel) {
         const double z = PlaneDepth(p, cfg, u, v);
         const double gu = 0.5 * (PlaneDepth(p, cfg, u + 1, v) - PlaneDepth(p, cfg, u - 1, v));
         const double gv = 0.5 * (PlaneDepth(p, cfg, u, v + 1) - PlaneDepth(p, cfg, u, v - 1));
-        const double sigma =
-            std::sqrt(nz.AxialSigmaM(z) * nz.AxialSigmaM(z) + q_var + lat_var * (gu * gu + gv * gv));
+        const double sigma = std::sqrt(nz.AxialSigmaM(z) * nz.AxialSigmaM(z) + q_var +
+                                       lat_var * (gu * gu + gv * gv));
         const double e = (f.depth.raw.at(u, v) / 5000.0 - z) / sigma;
         sum += e;
         sum2 += e * e;
@@ -99,6 +99,8 @@ TEST(SynthRender, NoisyDepthResidualsMatchTheNoiseModel) {
   }
   ASSERT_GT(n, 20000u);
   const double mean = sum / n, std = std::sqrt(sum2 / n - mean * mean);
+  RecordProperty("normalized_residual_mean", std::to_string(mean));
+  RecordProperty("normalized_residual_std", std::to_string(std));
   EXPECT_NEAR(mean, 0.0, 0.1);
   EXPECT_NEAR(std, 1.0, 0.2);
 }
@@ -155,16 +157,20 @@ TEST(SynthRender, PosesAgreeWithReprojectedCorners) {
   int wall_x = 0, wall_y = 0;
   for (const auto& s : m.ground_truth.surfaces) {
     if (s.cls != SemanticClass::kWall) continue;
-    if (s.plane_world.normal.isApprox(-Eigen::Vector3d::UnitX()) && std::abs(s.plane_world.d - W) < 1e-9) wall_x = s.id;
-    if (s.plane_world.normal.isApprox(-Eigen::Vector3d::UnitY()) && std::abs(s.plane_world.d - D) < 1e-9) wall_y = s.id;
+    if (s.plane_world.normal.isApprox(-Eigen::Vector3d::UnitX()) &&
+        std::abs(s.plane_world.d - W) < 1e-9)
+      wall_x = s.id;
+    if (s.plane_world.normal.isApprox(-Eigen::Vector3d::UnitY()) &&
+        std::abs(s.plane_world.d - D) < 1e-9)
+      wall_y = s.id;
   }
   ASSERT_GT(wall_x, 0);
   ASSERT_GT(wall_y, 0);
   // The vertical corner where the two walls meet, above the cupboard, seen from several poses.
   const Eigen::Vector3d corner(W, D, 2.3);
-  for (const Eigen::Vector3d& eye : {Eigen::Vector3d(W * 0.5, D * 0.35, 1.4),
-                                    Eigen::Vector3d(W * 0.3, D * 0.6, 1.2),
-                                    Eigen::Vector3d(W * 0.7, D * 0.2, 1.6)}) {
+  for (const Eigen::Vector3d& eye :
+       {Eigen::Vector3d(W * 0.5, D * 0.35, 1.4), Eigen::Vector3d(W * 0.3, D * 0.6, 1.2),
+        Eigen::Vector3d(W * 0.7, D * 0.2, 1.6)}) {
     const Eigen::Isometry3d T = LookAt(eye, corner + Eigen::Vector3d(-0.4, -0.3, -0.2));
     const Eigen::Vector3d pc = T.inverse() * corner;
     const Eigen::Vector2d px = cfg.Camera().Project(pc);
@@ -185,7 +191,8 @@ TEST(SynthRender, PosesAgreeWithReprojectedCorners) {
     const Eigen::Vector3d on_wall(W, D - 0.8, 2.3);
     const Eigen::Vector3d qc = T.inverse() * on_wall;
     const Eigen::Vector2d qx = cfg.Camera().Project(qc);
-    const int qu = static_cast<int>(std::lround(qx.x())), qv = static_cast<int>(std::lround(qx.y()));
+    const int qu = static_cast<int>(std::lround(qx.x())),
+              qv = static_cast<int>(std::lround(qx.y()));
     if (qu >= 0 && qv >= 0 && qu < cfg.width && qv < cfg.height) {
       EXPECT_EQ(f.instance.at(qu, qv), wall_x);
       EXPECT_NEAR(f.depth.raw.at(qu, qv) / 5000.0, qc.z(), 0.03);

@@ -1,9 +1,10 @@
+#include "synth/scene.hpp"
+
 #include <gtest/gtest.h>
 
 #include <set>
 
 #include "synth/presets.hpp"
-#include "synth/scene.hpp"
 #include "synth/seg_noise.hpp"
 
 namespace strux::synth {
@@ -126,7 +127,8 @@ TEST(SynthPresets, DeterministicForSeedAndDifferentAcrossSeeds) {
     for (size_t i = 0; i < a.surfaces.size(); ++i) {
       EXPECT_EQ(a.surfaces[i].gt.polygon_world, b.surfaces[i].gt.polygon_world);
       EXPECT_EQ(a.surfaces[i].color, b.surfaces[i].color);
-      if (!differs && a.surfaces[i].gt.polygon_world != c.surfaces[i].gt.polygon_world) differs = true;
+      if (!differs && a.surfaces[i].gt.polygon_world != c.surfaces[i].gt.polygon_world)
+        differs = true;
     }
     EXPECT_TRUE(differs) << name;
   }

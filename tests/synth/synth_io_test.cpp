@@ -1,5 +1,4 @@
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <filesystem>
@@ -45,7 +44,8 @@ TEST(SynthSceneIo, PresetDescriptionsRoundTrip) {
     for (size_t i = 0; i < a.surfaces.size(); ++i) {
       ASSERT_EQ(a.surfaces[i].gt.polygon_world.size(), b.surfaces[i].gt.polygon_world.size());
       for (size_t k = 0; k < a.surfaces[i].gt.polygon_world.size(); ++k) {
-        EXPECT_LT((a.surfaces[i].gt.polygon_world[k] - b.surfaces[i].gt.polygon_world[k]).norm(), 1e-9);
+        EXPECT_LT((a.surfaces[i].gt.polygon_world[k] - b.surfaces[i].gt.polygon_world[k]).norm(),
+                  1e-9);
       }
     }
   }
@@ -131,7 +131,8 @@ TEST(SynthSequence, ReadsBackWithTumConventions) {
     ASSERT_TRUE(f.T_world_camera.has_value());
     EXPECT_TRUE(f.T_world_camera->isApprox(s.trajectory.T_world_camera[i], 1e-5));
     EXPECT_NEAR(f.timestamp, s.trajectory.timestamps_s[i], 1e-6);
-    const auto inst = ReadInstanceImage(GroundTruthImagePath(dir.string(), "instance", f.color_name));
+    const auto inst =
+        ReadInstanceImage(GroundTruthImagePath(dir.string(), "instance", f.color_name));
     const auto label = ReadLabelImage(GroundTruthImagePath(dir.string(), "label", f.color_name));
     EXPECT_NO_THROW(ReadLabelImage(GroundTruthImagePath(dir.string(), "label_pred", f.color_name)));
     EXPECT_NO_THROW(ReadLabelImage(GroundTruthImagePath(dir.string(), "confidence", f.color_name)));

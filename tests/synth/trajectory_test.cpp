@@ -1,9 +1,10 @@
+#include "synth/trajectory.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "synth/presets.hpp"
-#include "synth/trajectory.hpp"
 
 namespace strux::synth {
 namespace {
