@@ -9,7 +9,7 @@ foreach(cmd detect synth demo eval)
   endif()
 endforeach()
 # Libraries the subcommands use; each is linked only if its target exists.
-foreach(lib strux::io strux::detection strux::pipeline strux::synth strux::synth_io strux::onnx strux::eval)
+foreach(lib strux::io strux::detection strux::pipeline strux::synth strux::synth_io strux::labels strux::onnx strux::eval)
   if(TARGET ${lib})
     target_link_libraries(strux PRIVATE ${lib})
   endif()

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "apps/commands.hpp"
+#include "apps/segmenter_options.hpp"
 #include "io/config_yaml.hpp"
 #include "io/dataset.hpp"
 #include "io/jsonl_writer.hpp"
@@ -41,6 +42,7 @@ struct DetectOptions {
   std::string method;
   bool quiet = false;
   std::string out_dir;
+  SegmenterOptions seg;  // --segmenter ...: the whole pipeline, components.jsonl too
 };
 
 /// Half-open frame range [first, last) from "A:B", "A:", ":B" or ":" (B clipped to `size`).
@@ -151,13 +153,17 @@ void RunDetect(const DetectOptions& o) {
   io::DatasetOptions dopt;
   if (!o.intrinsics.empty()) dopt.intrinsics = ParseIntrinsics(o.intrinsics);
   if (o.depth_scale != 0.0) dopt.depth_scale = o.depth_scale;
-  dopt.load_color = false;  // the geometric estimator needs depth only
+  dopt.load_color = o.seg.segmenter == "onnx";  // the estimator (and labels) need depth only
   const detection::PlaneDetectorConfig cfg = LoadDetectorConfig(o);
   const auto dataset = io::OpenDataset(o.dataset, dopt);
   if (o.stride == 0) throw std::runtime_error("--stride must be >= 1");
   const auto [first, last] = ParseFrameRange(o.frames, dataset->size());
   std::vector<size_t> selected;
   for (size_t i = first; i < last; i += o.stride) selected.push_back(i);
+  if (!o.seg.segmenter.empty()) {  // the whole pipeline: planes.jsonl + components.jsonl
+    RunComponentsDetect(*dataset, selected, cfg, o.config_path, o.seg, o.out_dir, o.quiet);
+    return;
+  }
 
   detection::PlaneDetector detector(cfg);
   io::JsonlWriter writer(o.out_dir, "planes.jsonl");
@@ -259,6 +265,7 @@ void RegisterDetect(CLI::App& app) {
   sub->add_option("--method", o->method, "Plane extraction method (overrides the config)")
       ->check(CLI::IsMember({"organized", "ransac"}));
   sub->add_flag("--quiet", o->quiet, "No progress bar and no summary (warnings still shown)");
+  AddSegmenterOptions(sub, o->seg);
   sub->callback([o]() { RunDetect(*o); });
 }
 

@@ -93,8 +93,9 @@ void RegisterEval(CLI::App& app) {
       "frames", "Frame-level precision/recall/F1 of components against strux synth ground truth");
   frames->add_option("--gt", o->gt, "strux synth sequence folder (or a folder of them)")
       ->required();
-  frames->add_option("--pred", o->pred,
-                     "strux detect --segmenter output folder (or a folder of them)")
+  frames
+      ->add_option("--pred", o->pred,
+                   "strux detect --segmenter output folder (or a folder of them)")
       ->required();
   frames->add_option("--csv", o->csv, "Also write the table as CSV");
   frames->add_option("--json", o->json, "Also write the table as JSON");

@@ -159,7 +159,9 @@ class DatasetSource final : public pipeline::FrameSource {
 class DetectSink final : public pipeline::ResultSink {
  public:
   DetectSink(const std::string& out_dir, bool masks)
-      : out_dir_(out_dir), masks_(masks), planes_(out_dir, "planes.jsonl"),
+      : out_dir_(out_dir),
+        masks_(masks),
+        planes_(out_dir, "planes.jsonl"),
         components_(out_dir, "components.jsonl") {}
   void OnResult(const RgbdFrame& frame, const pipeline::FrameResult& r) override {
     io::PlanesRecord rec;
@@ -170,11 +172,12 @@ class DetectSink final : public pipeline::ResultSink {
     rec.T_world_camera = frame.T_world_camera;
     planes_.Write(io::PlanesRecordJson(rec));
     components_.Write(io::ComponentsRecordJson(r));
-    if (masks_) io::WriteComponentMask(io::ComponentMaskPath(out_dir_, frame.index),
-                                       io::ComponentMask(r));
+    if (masks_)
+      io::WriteComponentMask(io::ComponentMaskPath(out_dir_, frame.index), io::ComponentMask(r));
     pipeline_ms.push_back(r.timings.PipelineMs());
     segment_ms.push_back(r.timings.segment_ms);
-    for (const auto& c : r.components) (c.label == semantics::SemanticClass::kWall ? walls : floors)++;
+    for (const auto& c : r.components)
+      (c.label == semantics::SemanticClass::kWall ? walls : floors)++;
   }
   std::pair<std::string, std::string> Commit() { return {planes_.Commit(), components_.Commit()}; }
   std::vector<double> pipeline_ms, segment_ms;

@@ -27,8 +27,8 @@ struct FrameEvalConfig {
   int min_visible_pixels = 1000;  ///< Smaller components are "don't care".
 
   void Validate() const {
-    if (!(angle_tol_deg > 0.0 && offset_tol_m > 0.0 && min_coverage >= 0.0 &&
-          min_coverage <= 1.0 && min_visible_pixels >= 0))
+    if (!(angle_tol_deg > 0.0 && offset_tol_m > 0.0 && min_coverage >= 0.0 && min_coverage <= 1.0 &&
+          min_visible_pixels >= 0))
       throw std::invalid_argument("FrameEvalConfig: tolerances must be > 0, coverage in [0, 1]");
   }
   template <class Self, class V>
@@ -57,12 +57,12 @@ struct DetectionView {
 
 /// Counts of one frame (or summed over frames).
 struct Counts {
-  long tp = 0;          ///< Ground-truth components found.
-  long fn = 0;          ///< Ground-truth components missed.
-  long tp_det = 0;      ///< Detections credited with at least one component.
-  long fp = 0;          ///< Detections credited with none (incl. duplicates).
-  long ignored = 0;     ///< Detections matching only "don't care" components.
-  long visible = 0;     ///< Visible (evaluated) ground-truth components.
+  long tp = 0;       ///< Ground-truth components found.
+  long fn = 0;       ///< Ground-truth components missed.
+  long tp_det = 0;   ///< Detections credited with at least one component.
+  long fp = 0;       ///< Detections credited with none (incl. duplicates).
+  long ignored = 0;  ///< Detections matching only "don't care" components.
+  long visible = 0;  ///< Visible (evaluated) ground-truth components.
   Counts& operator+=(const Counts& o) {
     tp += o.tp, fn += o.fn, tp_det += o.tp_det, fp += o.fp, ignored += o.ignored;
     visible += o.visible;

@@ -1,7 +1,6 @@
 #include "eval/synth_eval.hpp"
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -43,7 +42,8 @@ SequenceResult EvaluateSynthSequence(const std::string& gt_dir, const std::strin
   std::vector<int> to_comp;
   for (const auto& s : scene.surfaces) {
     if (s.id < 0) continue;
-    if (static_cast<size_t>(s.id) >= to_comp.size()) to_comp.resize(static_cast<size_t>(s.id) + 1, -1);
+    if (static_cast<size_t>(s.id) >= to_comp.size())
+      to_comp.resize(static_cast<size_t>(s.id) + 1, -1);
     to_comp[static_cast<size_t>(s.id)] = s.component_id;
   }
   io::DatasetOptions dopt;
@@ -71,9 +71,10 @@ SequenceResult EvaluateSynthSequence(const std::string& gt_dir, const std::strin
     if (frame >= dataset->size())
       throw io::InputError(where, "frame " + std::to_string(frame) + " is not in " + gt_dir);
     const RgbdFrame f = dataset->Read(frame);
-    if (!f.T_world_camera) throw io::InputError(gt_dir, "no ground-truth pose for frame " + std::to_string(frame));
-    const Image<uint16_t> instance = synth::ReadInstanceImage(
-        synth::GroundTruthImagePath(gt_dir, "instance", f.color_name));
+    if (!f.T_world_camera)
+      throw io::InputError(gt_dir, "no ground-truth pose for frame " + std::to_string(frame));
+    const Image<uint16_t> instance =
+        synth::ReadInstanceImage(synth::GroundTruthImagePath(gt_dir, "instance", f.color_name));
     // Ground truth of the frame: visible wall/floor components and the component image.
     std::vector<GtView> gt;
     for (const auto& vc :
@@ -96,10 +97,6 @@ SequenceResult EvaluateSynthSequence(const std::string& gt_dir, const std::strin
     }
     Image<uint16_t> mask(instance.width, instance.height, 1, 0);
     if (!det.empty()) mask = io::ReadComponentMask(io::ComponentMaskPath(pred_dir, frame));
-    if (getenv("STRUX_EVAL_DEBUG")) {
-      for (const auto& g : gt) fprintf(stderr, "gt %d %s n=(%.3f %.3f %.3f) d=%.3f px=%d\n", g.component_id, g.label.c_str(), g.plane_cam.normal.x(), g.plane_cam.normal.y(), g.plane_cam.normal.z(), g.plane_cam.d, g.pixels);
-      for (const auto& d : det) fprintf(stderr, "det %d %s n=(%.3f %.3f %.3f) d=%.3f\n", d.mask_id, d.label.c_str(), d.plane_cam.normal.x(), d.plane_cam.normal.y(), d.plane_cam.normal.z(), d.plane_cam.d);
-    }
     res.counts += EvaluateFrame(gt, comp_img, det, mask, config);
     ++res.frames;
   }
@@ -117,17 +114,17 @@ std::string FormatTable(const std::vector<SequenceResult>& results) {
   int comps = 0;
   size_t frames = 0;
   for (const auto& r : results) {
-    std::snprintf(buf, sizeof(buf), "%-8s %-22s %13d %7zu | %9.3f %7.3f %8.3f\n",
-                  r.dataset.c_str(), r.sequence.c_str(), r.gt_components, r.frames,
-                  r.counts.Precision(), r.counts.Recall(), r.counts.F1());
+    std::snprintf(buf, sizeof(buf), "%-8s %-22s %13d %7zu | %9.3f %7.3f %8.3f\n", r.dataset.c_str(),
+                  r.sequence.c_str(), r.gt_components, r.frames, r.counts.Precision(),
+                  r.counts.Recall(), r.counts.F1());
     out += buf;
     comps += r.gt_components;
     frames += r.frames;
   }
   out += std::string(82, '-') + "\n";
   const Counts t = Total(results);
-  std::snprintf(buf, sizeof(buf), "%-8s %-22s %13d %7zu | %9.3f %7.3f %8.3f\n", "Total", "",
-                comps, frames, t.Precision(), t.Recall(), t.F1());
+  std::snprintf(buf, sizeof(buf), "%-8s %-22s %13d %7zu | %9.3f %7.3f %8.3f\n", "Total", "", comps,
+                frames, t.Precision(), t.Recall(), t.F1());
   out += buf;
   std::snprintf(buf, sizeof(buf),
                 "(frame level: TP %ld, FN %ld, credited detections %ld, FP %ld, ignored %ld)\n",

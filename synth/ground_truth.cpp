@@ -20,6 +20,11 @@ std::vector<int> InstanceToComponent(const GroundTruthScene& scene) {
 }  // namespace
 
 const GtSurface* GroundTruthScene::Surface(int id) const {
+  // The simulator writes surfaces in id order (id = index + 1): O(1) in the usual case.
+  if (id >= 1 && static_cast<size_t>(id) <= surfaces.size() &&
+      surfaces[static_cast<size_t>(id) - 1].id == id) {
+    return &surfaces[static_cast<size_t>(id) - 1];
+  }
   for (const auto& s : surfaces) {
     if (s.id == id) return &s;
   }

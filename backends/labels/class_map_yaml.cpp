@@ -30,7 +30,8 @@ semantics::ClassMap LoadClassMap(const std::string& preset_or_path) {
   const std::string& path = preset_or_path;
   if (!std::filesystem::exists(path)) {
     std::string presets;
-    for (const auto& n : semantics::ClassMap::PresetNames()) presets += (presets.empty() ? "" : ", ") + n;
+    for (const auto& n : semantics::ClassMap::PresetNames())
+      presets += (presets.empty() ? "" : ", ") + n;
     throw InputError(path, "no such class map file (and not a preset: " + presets + ")");
   }
   semantics::ClassMap m;

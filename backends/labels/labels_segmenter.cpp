@@ -12,7 +12,8 @@ namespace {
 namespace fs = std::filesystem;
 
 cv::Mat ReadSingleChannel(const std::string& path, const char* what) {
-  if (!fs::exists(path)) throw InputError(path, std::string("no ") + what + " image for this frame");
+  if (!fs::exists(path))
+    throw InputError(path, std::string("no ") + what + " image for this frame");
   cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
   if (m.empty()) throw InputError(path, std::string("cannot decode ") + what + " image");
   if (m.channels() != 1) {
@@ -83,8 +84,8 @@ semantics::LabelMap LabelsSegmenter::Segment(const RgbdFrame& frame) {
   out.confidence = Image<float>(W, H, 1, 1.0f);
   if (!config_.confidence_dir.empty()) {
     const std::string p = LabelPath(config_.confidence_dir, frame.color_name);
-    cv::Mat c = Sized(ReadSingleChannel(p, "confidence"), W, H, config_.resize_nearest, p,
-                      "confidence");
+    cv::Mat c =
+        Sized(ReadSingleChannel(p, "confidence"), W, H, config_.resize_nearest, p, "confidence");
     if (c.depth() != CV_8U) throw InputError(p, "confidence image must be 8-bit (255 = certain)");
     for (int v = 0; v < H; ++v) {
       const auto* row = c.ptr<uint8_t>(v);

@@ -55,21 +55,31 @@ OnnxModelConfig LoadOnnxModelConfig(const std::string& yaml_path) {
     for (const auto& kv : root) {
       const auto key = kv.first.as<std::string>();
       const YAML::Node& v = kv.second;
-      if (key == "input_width") c.input_width = v.as<int>();
-      else if (key == "input_height") c.input_height = v.as<int>();
-      else if (key == "channel_order") c.channel_order = v.as<std::string>();
+      if (key == "input_width")
+        c.input_width = v.as<int>();
+      else if (key == "input_height")
+        c.input_height = v.as<int>();
+      else if (key == "channel_order")
+        c.channel_order = v.as<std::string>();
       else if (key == "mean" || key == "std") {
         if (!v.IsSequence() || v.size() != 3)
           throw io::InputError(yaml_path, "'" + key + "' must be a list of 3 numbers");
         auto& dst = key == "mean" ? c.mean : c.std;
         for (size_t i = 0; i < 3; ++i) dst[i] = v[i].as<double>();
-      } else if (key == "output") c.output = FromString<OutputKind>(v.as<std::string>());
-      else if (key == "num_classes") c.num_classes = v.as<int>();
-      else if (key == "confidence") c.confidence = FromString<ConfidenceKind>(v.as<std::string>());
-      else if (key == "classes") c.classes = v.as<std::string>();
-      else if (key == "input_name") c.input_name = v.as<std::string>();
-      else if (key == "output_name") c.output_name = v.as<std::string>();
-      else throw io::InputError(yaml_path, "unknown key '" + key + "'");
+      } else if (key == "output")
+        c.output = FromString<OutputKind>(v.as<std::string>());
+      else if (key == "num_classes")
+        c.num_classes = v.as<int>();
+      else if (key == "confidence")
+        c.confidence = FromString<ConfidenceKind>(v.as<std::string>());
+      else if (key == "classes")
+        c.classes = v.as<std::string>();
+      else if (key == "input_name")
+        c.input_name = v.as<std::string>();
+      else if (key == "output_name")
+        c.output_name = v.as<std::string>();
+      else
+        throw io::InputError(yaml_path, "unknown key '" + key + "'");
     }
     c.Validate();
   } catch (const YAML::Exception& e) {
@@ -132,8 +142,10 @@ semantics::LabelMap OnnxSegmenter::Segment(const RgbdFrame& frame) {
   const cv::Mat blob = cv::dnn::blobFromImage(f32);
   cv::Mat out;
   try {
-    if (config_.input_name.empty()) impl_->net.setInput(blob);
-    else impl_->net.setInput(blob, config_.input_name);
+    if (config_.input_name.empty())
+      impl_->net.setInput(blob);
+    else
+      impl_->net.setInput(blob, config_.input_name);
     out = config_.output_name.empty() ? impl_->net.forward()
                                       : impl_->net.forward(config_.output_name);
   } catch (const cv::Exception& e) {
@@ -209,8 +221,7 @@ semantics::LabelMap OnnxSegmenter::Segment(const RgbdFrame& frame) {
     for (size_t i = 0; i < n; ++i) {
       const long id = std::lround(p[i]);
       if (id < 0 || id >= config_.num_classes) {
-        throw io::InputError(model_path_, "label " + std::to_string(id) +
-                                              " outside 0.." +
+        throw io::InputError(model_path_, "label " + std::to_string(id) + " outside 0.." +
                                               std::to_string(config_.num_classes - 1) + " of " +
                                               yaml);
       }

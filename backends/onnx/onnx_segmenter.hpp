@@ -35,17 +35,17 @@ enum class ConfidenceKind { kSoftmax, kEntropy };
 
 /// The contents of MODEL.yaml.
 struct OnnxModelConfig {
-  int input_width = 512;                               ///< Network input width, pixels.
-  int input_height = 512;                              ///< Network input height, pixels.
-  std::string channel_order = "rgb";                   ///< "rgb" or "bgr".
-  std::array<double, 3> mean{0.0, 0.0, 0.0};           ///< Per-channel mean, 0..255 units.
-  std::array<double, 3> std{255.0, 255.0, 255.0};      ///< Per-channel std, 0..255 units.
-  OutputKind output = OutputKind::kLogits;             ///< Output layout.
-  int num_classes = 0;                                 ///< Classes of the output.
+  int input_width = 512;                                 ///< Network input width, pixels.
+  int input_height = 512;                                ///< Network input height, pixels.
+  std::string channel_order = "rgb";                     ///< "rgb" or "bgr".
+  std::array<double, 3> mean{0.0, 0.0, 0.0};             ///< Per-channel mean, 0..255 units.
+  std::array<double, 3> std{255.0, 255.0, 255.0};        ///< Per-channel std, 0..255 units.
+  OutputKind output = OutputKind::kLogits;               ///< Output layout.
+  int num_classes = 0;                                   ///< Classes of the output.
   ConfidenceKind confidence = ConfidenceKind::kSoftmax;  ///< Confidence measure.
-  std::string classes = "ade20k";                      ///< Class map preset or file.
-  std::string input_name;                              ///< Input blob name ("" = default).
-  std::string output_name;                             ///< Output blob name ("" = default).
+  std::string classes = "ade20k";                        ///< Class map preset or file.
+  std::string input_name;                                ///< Input blob name ("" = default).
+  std::string output_name;                               ///< Output blob name ("" = default).
 
   /// Throws std::invalid_argument for a value outside its range.
   void Validate() const;

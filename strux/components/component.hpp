@@ -32,7 +32,7 @@ enum class RejectReason {
 
 /// A geometric plane with a label, before structural validation.
 struct Candidate {
-  int plane_index = -1;     ///< Index into the frame's geometric planes.
+  int plane_index = -1;                        ///< Index into the frame's geometric planes.
   SemanticClass label = SemanticClass::kNone;  ///< Label from fusion or from geometry.
   int semantic_index = -1;  ///< Matched semantic plane, -1 when labelled from geometry.
   double score = 0.0;       ///< Match score in [0, 1] (geometry-only: 1 - angle / tolerance).
@@ -41,15 +41,15 @@ struct Candidate {
 /// A building component found in one frame.
 struct Component {
   SemanticClass label = SemanticClass::kNone;  ///< kWall or kFloor.
-  int plane_index = -1;                ///< Index into the frame's geometric planes (the largest
-                                       ///< when several coplanar pieces were merged).
-  std::vector<int> plane_indices;      ///< All geometric planes making up this component.
-  int semantic_index = -1;             ///< Matched semantic plane, or -1.
-  Plane plane_cam;                     ///< Canonical camera-frame plane (d > 0).
+  int plane_index = -1;            ///< Index into the frame's geometric planes (the largest
+                                   ///< when several coplanar pieces were merged).
+  std::vector<int> plane_indices;  ///< All geometric planes making up this component.
+  int semantic_index = -1;         ///< Matched semantic plane, or -1.
+  Plane plane_cam;                 ///< Canonical camera-frame plane (d > 0).
   Eigen::Vector3d centroid_cam = Eigen::Vector3d::Zero();  ///< Inlier centroid, metres.
-  std::optional<Plane> plane_world;    ///< The plane in the world frame, when the pose is known.
-  int inliers = 0;                     ///< Inlier pixels of the geometric plane.
-  double score = 0.0;                  ///< Fusion score in [0, 1].
+  std::optional<Plane> plane_world;  ///< The plane in the world frame, when the pose is known.
+  int inliers = 0;                   ///< Inlier pixels of the geometric plane.
+  double score = 0.0;                ///< Fusion score in [0, 1].
 };
 
 /// A plane that was dropped, with its reason.

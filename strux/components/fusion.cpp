@@ -47,7 +47,8 @@ FusionResult Fuse(const std::vector<DetectedPlane>& planes,
       m.overlap = label_fraction[i][static_cast<size_t>(sp.label)];
       m.angle_deg = planes[i].plane_cam.AngleDeg(sp.plane_cam);
       m.offset_m = std::abs(planes[i].plane_cam.d - sp.plane_cam.d);
-      const double angle_gate = config.max_angle_deg + config.uncertainty_sigmas * sp.normal_std_deg;
+      const double angle_gate =
+          config.max_angle_deg + config.uncertainty_sigmas * sp.normal_std_deg;
       const double offset_gate = config.max_offset_m + config.uncertainty_sigmas * sp.offset_std_m;
       if (m.overlap < config.min_overlap || m.angle_deg > angle_gate || m.offset_m > offset_gate)
         continue;
@@ -72,6 +73,16 @@ FusionResult Fuse(const std::vector<DetectedPlane>& planes,
     match_of_plane[static_cast<size_t>(m.plane_index)] = static_cast<int>(result.matches.size());
     sem_used[static_cast<size_t>(m.semantic_index)] = 1;
     result.matches.push_back(m);
+  }
+  // Fragments: a geometric plane left over whose best gated pair is a semantic plane already
+  // taken is another piece of that surface (a wall split by occlusion); validate it too, the
+  // coplanar merge in validation joins the pieces.
+  if (config.accept_fragments) {
+    for (const auto& m : pairs) {
+      if (match_of_plane[static_cast<size_t>(m.plane_index)] >= 0) continue;
+      match_of_plane[static_cast<size_t>(m.plane_index)] = static_cast<int>(result.matches.size());
+      result.matches.push_back(m);
+    }
   }
   for (size_t i = 0; i < planes.size(); ++i) {
     const int mi = match_of_plane[i];

@@ -3,7 +3,8 @@
 /// Stage 3 of the paper (Geometric-Semantic Fusion): associates geometric planes Pi with
 /// semantic planes Pi_Psi. A pair scores by normal angle, offset difference and pixel overlap;
 /// a pair above the threshold validates the geometric plane and gives it the label. The
-/// assignment is one-to-one, greedy by decreasing score.
+/// assignment is one-to-one, greedy by decreasing score; with accept_fragments, geometric planes
+/// left over may then match an already assigned semantic plane (pieces of one surface).
 
 #include <stdexcept>
 #include <vector>
@@ -24,6 +25,8 @@ struct FusionConfig {
   double offset_scale_m = 0.10;     ///< Offset at which the offset factor is exp(-1/2).
   double min_score = 0.25;          ///< Least score (overlap x angle x offset factors) to match.
   int max_overlap_samples = 4000;   ///< Inliers sampled per plane to measure the overlap.
+  bool accept_fragments = true;     ///< Also validate further geometric pieces that match an
+                                    ///< already assigned semantic plane (one-to-many).
 
   void Validate() const {
     if (!(max_angle_deg > 0.0 && max_angle_deg < 90.0))
@@ -46,6 +49,7 @@ struct FusionConfig {
     v("offset_scale_m", self.offset_scale_m);
     v("min_score", self.min_score);
     v("max_overlap_samples", self.max_overlap_samples);
+    v("accept_fragments", self.accept_fragments);
   }
 };
 
@@ -61,9 +65,9 @@ struct FusionMatch {
 
 /// Output of Fuse().
 struct FusionResult {
-  std::vector<Candidate> validated;    ///< Validated geometric planes with their label.
+  std::vector<Candidate> validated;     ///< Validated geometric planes with their label.
   std::vector<RejectedPlane> rejected;  ///< Planes without a match (kNoSemanticMatch).
-  std::vector<FusionMatch> matches;    ///< The accepted pairs (one per validated plane).
+  std::vector<FusionMatch> matches;     ///< The accepted pairs (one per validated plane).
 };
 
 /// Fuses geometric planes with semantic planes. `semantic.class_image` gives the per-pixel label

@@ -244,10 +244,9 @@ ValidationResult StructuralValidator::Validate(const std::vector<DetectedPlane>&
     }
   }
   out.components = std::move(merged);
-  std::sort(out.rejected.begin(), out.rejected.end(),
-            [](const RejectedPlane& a, const RejectedPlane& b) {
-              return a.plane_index < b.plane_index;
-            });
+  std::sort(
+      out.rejected.begin(), out.rejected.end(),
+      [](const RejectedPlane& a, const RejectedPlane& b) { return a.plane_index < b.plane_index; });
   return out;
 }
 

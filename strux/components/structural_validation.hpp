@@ -18,24 +18,24 @@ namespace strux::components {
 
 /// Configuration of StructuralValidator (and of the geometry-only labelling).
 struct ValidationConfig {
-  double floor_tol_deg = 10.0;          ///< Floor normal within this angle of up, degrees.
-  double wall_tol_deg = 10.0;           ///< Wall normal within this angle of horizontal, degrees.
-  double perpendicular_tol_deg = 12.0;  ///< Wall vs this frame's floor: 90 deg within this.
-  double step_height_m = 0.25;          ///< A horizontal plane this far above the floor is not
-                                        ///< a floor (table, bed, counter), metres.
+  double floor_tol_deg = 10.0;            ///< Floor normal within this angle of up, degrees.
+  double wall_tol_deg = 10.0;             ///< Wall normal within this angle of horizontal, degrees.
+  double perpendicular_tol_deg = 12.0;    ///< Wall vs this frame's floor: 90 deg within this.
+  double step_height_m = 0.25;            ///< A horizontal plane this far above the floor is not
+                                          ///< a floor (table, bed, counter), metres.
   double min_floor_below_camera_m = 0.2;  ///< A floor lies at least this far below the camera.
-  double camera_height_m = 0.0;         ///< Known camera height above the floor, metres (0: use
-                                        ///< the lowest floor seen instead).
-  int min_inliers = 0;                  ///< Fewest inlier pixels of a component.
-  bool merge_coplanar_floors = true;    ///< Floor pieces of one plane (split by furniture)
-                                        ///< become one component.
-  bool merge_coplanar_walls = false;    ///< Same for walls (off: a door splits wall components).
-  double merge_angle_deg = 4.0;         ///< Coplanar: normals within this angle, degrees.
-  double merge_offset_m = 0.05;         ///< Coplanar: offsets within this distance, metres.
-  double geometry_label_tol_deg = 30.0;  ///< `none`: planes within this of horizontal/vertical
-                                         ///< become floor/wall candidates (then validated).
-  double gravity_prior_tol_deg = 45.0;  ///< Gravity estimation: planes within this of the prior
-                                        ///< (camera y axis down) may define up, degrees.
+  double camera_height_m = 0.0;           ///< Known camera height above the floor, metres (0: use
+                                          ///< the lowest floor seen instead).
+  int min_inliers = 0;                    ///< Fewest inlier pixels of a component.
+  bool merge_coplanar_floors = true;      ///< Floor pieces of one plane (split by furniture)
+                                          ///< become one component.
+  bool merge_coplanar_walls = true;       ///< Same for walls (off: a door splits wall components).
+  double merge_angle_deg = 5.0;           ///< Coplanar: normals within this angle, degrees.
+  double merge_offset_m = 0.08;           ///< Coplanar: offsets within this distance, metres.
+  double geometry_label_tol_deg = 30.0;   ///< `none`: planes within this of horizontal/vertical
+                                          ///< become floor/wall candidates (then validated).
+  double gravity_prior_tol_deg = 45.0;    ///< Gravity estimation: planes within this of the prior
+                                          ///< (camera y axis down) may define up, degrees.
 
   void Validate() const {
     for (double a : {floor_tol_deg, wall_tol_deg, perpendicular_tol_deg, geometry_label_tol_deg,
@@ -85,7 +85,7 @@ UpEstimate EstimateUp(const std::vector<DetectedPlane>& planes,
 /// Labels from geometry alone (the `none` ablation): normals within `tol_deg` of `up_cam` ->
 /// floor, of -up -> ceiling, of horizontal -> wall; the rest are rejected as kOblique.
 struct GeometryLabels {
-  std::vector<Candidate> candidates;   ///< Labelled planes (score = 1 - angle / tol).
+  std::vector<Candidate> candidates;    ///< Labelled planes (score = 1 - angle / tol).
   std::vector<RejectedPlane> rejected;  ///< Oblique planes.
 };
 /// See GeometryLabels. `up_cam` is a unit vector in the camera frame.
@@ -104,11 +104,11 @@ struct ValidationContext {
 
 /// Output of StructuralValidator::Validate.
 struct ValidationResult {
-  std::vector<Component> components;    ///< Walls and floors that passed.
-  std::vector<RejectedPlane> rejected;  ///< Everything else, with reasons.
+  std::vector<Component> components;     ///< Walls and floors that passed.
+  std::vector<RejectedPlane> rejected;   ///< Everything else, with reasons.
   std::optional<double> floor_height_m;  ///< Floor reference used (world up coordinate when
                                          ///< posed, else relative to the camera centre).
-  std::vector<double> floor_heights_m;  ///< Heights of the accepted floors (same frame).
+  std::vector<double> floor_heights_m;   ///< Heights of the accepted floors (same frame).
 };
 
 /// Dangling removal + structural validation. Stateless; the caller keeps a FloorTracker.

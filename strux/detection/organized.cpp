@@ -4,9 +4,11 @@
 ///  2. per-cell least-squares fit and planarity test against the depth noise sigma(z),
 ///  3. seeding by lowest cell MSE and region growing over the 4-neighbour cell graph with an
 ///     explicit queue (O(1) merges of running sums),
-///  4. merging of adjacent regions lying on the same plane,
-///  5. pixel-level refinement of the non-planar cells bordering a plane,
-///  6. final least-squares refit of every region.
+///  4. merging of regions on the same plane that touch or are separated only by occluders,
+///     then one regrowth pass with the merged planes,
+///  5. pixel-level refinement of the non-planar cells bordering a plane, then completion of
+///     every reported plane with the unclaimed pixels within its noise band,
+///  6. final least-squares refit of every region and row-major inlier gathering.
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -37,6 +39,45 @@ PlaneStats ToStats(const CellSums& c) {
   return s;
 }
 
+/// Smallest eigenvalue, second eigenvalue and unit eigenvector of the smallest of a symmetric
+/// PSD 3x3 matrix, without trigonometry: Newton on the characteristic polynomial
+/// p(l) = det(C - l I) from l = 0 converges monotonically to the smallest root (p is convex and
+/// decreasing on [0, l0] because l0 <= trace / 3); the eigenvector is the largest cross product
+/// of two rows of C - l0 I. False when ill-conditioned (the caller falls back to Eigen).
+bool SmallestEigen(const Eigen::Matrix3f& cf, float* l0_out, float* l1_out, Eigen::Vector3f* v) {
+  const Eigen::Matrix3d c = cf.cast<double>();
+  const double tr = c.trace();
+  const double m2 = c(0, 0) * c(1, 1) - c(0, 1) * c(0, 1) + c(0, 0) * c(2, 2) - c(0, 2) * c(0, 2) +
+                    c(1, 1) * c(2, 2) - c(1, 2) * c(1, 2);
+  const double det = c.determinant();
+  if (!(tr > 0.0)) return false;
+  double l = 0.0;
+  for (int it = 0; it < 12; ++it) {
+    const double p = ((-l + tr) * l - m2) * l + det;
+    const double dp = (-3.0 * l + 2.0 * tr) * l - m2;
+    if (!(dp < 0.0)) break;
+    const double step = p / dp;
+    l -= step;
+    if (std::abs(step) <= 1e-9 * tr) break;
+  }
+  l = std::max(0.0, l);
+  const Eigen::Matrix3d a = c - l * Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d c01 = a.row(0).cross(a.row(1)).transpose();
+  const Eigen::Vector3d c02 = a.row(0).cross(a.row(2)).transpose();
+  const Eigen::Vector3d c12 = a.row(1).cross(a.row(2)).transpose();
+  const double n01 = c01.squaredNorm(), n02 = c02.squaredNorm(), n12 = c12.squaredNorm();
+  const double nmax = std::max(n01, std::max(n02, n12));
+  if (!(nmax > 1e-24 * tr * tr * tr * tr)) return false;
+  const Eigen::Vector3d e = n01 == nmax ? c01 : (n02 == nmax ? c02 : c12);
+  *v = (e / std::sqrt(nmax)).cast<float>();
+  // The other two roots from the trace and the sum of principal minors.
+  const double s12 = tr - l, p12 = m2 - l * s12;
+  const double disc = std::max(0.0, s12 * s12 - 4.0 * p12);
+  *l0_out = static_cast<float>(l);
+  *l1_out = static_cast<float>(0.5 * (s12 - std::sqrt(disc)));
+  return true;
+}
+
 /// Mean, normal (toward the camera) and own-fit MSE of float sums; false for < 3 points.
 /// `cov6` (optional) receives the covariance (xx, xy, xz, yy, yz, zz).
 bool FitSums(const CellSums& cc, Eigen::Vector3f* mean, Eigen::Vector3f* normal, float* mse,
@@ -54,11 +95,17 @@ bool FitSums(const CellSums& cc, Eigen::Vector3f* mean, Eigen::Vector3f* normal,
   cov(1, 0) = cov(0, 1);
   cov(2, 0) = cov(0, 2);
   cov(2, 1) = cov(1, 2);
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> es;
-  es.computeDirect(cov);
-  *mse = std::max(0.0f, es.eigenvalues()(0));
-  if (lambda1) *lambda1 = es.eigenvalues()(1);
-  Eigen::Vector3f nrm = es.eigenvectors().col(0);
+  Eigen::Vector3f nrm;
+  float l0 = 0.0f, l1 = 0.0f;
+  if (!SmallestEigen(cov, &l0, &l1, &nrm)) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> es;
+    es.computeDirect(cov);
+    l0 = es.eigenvalues()(0);
+    l1 = es.eigenvalues()(1);
+    nrm = es.eigenvectors().col(0);
+  }
+  *mse = std::max(0.0f, l0);
+  if (lambda1) *lambda1 = l1;
   if (nrm.dot(m) > 0.0f) nrm = -nrm;  // toward the camera
   *normal = nrm;
   *mean = m;

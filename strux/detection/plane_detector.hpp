@@ -99,7 +99,7 @@ struct OrganizedConfig {
   /// complete_sigma_factor * sigma(z) (planes seen in pieces get their whole extent).
   bool complete_planes = true;
   /// Plane completion: noise multiple of the pixel-to-plane tolerance.
-  double complete_sigma_factor = 2.0;
+  double complete_sigma_factor = 2.5;
   /// Regions with fewer planar cells than this are dropped before refinement.
   int min_region_cells = 3;
   /// A reported plane has at least this many inlier points (sampled pixels, so it scales with

@@ -62,15 +62,16 @@ bool PlaneFrom3(const RansacScratch& s, int a, int b, int c, Hypothesis* h) {
 
 /// A random not-yet-assigned point within `radius` grid steps of point `a`, or -1 after a few
 /// misses.
-int LocalPoint(const RansacScratch& s, Rng& rng, int a, int radius, int sw, int sh) {
+int LocalPoint(const RansacScratch& s, Rng& rng, int a, int radius, int sw, int sh, int pad) {
+  const int pw = sw + 2 * pad;
   const int g = s.grid_of_point[a];
-  const int gi = g % sw, gj = g / sw;
+  const int gi = g % pw - pad, gj = g / pw - pad;
   const uint32_t span = static_cast<uint32_t>(2 * radius + 1);
   for (int attempt = 0; attempt < 8; ++attempt) {
     const int i = gi + static_cast<int>(rng.Below(span)) - radius;
     const int j = gj + static_cast<int>(rng.Below(span)) - radius;
     if (i < 0 || j < 0 || i >= sw || j >= sh) continue;
-    const int32_t q = s.point_of_grid[j * sw + i];
+    const int32_t q = s.point_of_grid[(j + pad) * pw + i + pad];
     if (q >= 0 && q != a && s.stamp[q] < 0) return q;
   }
   return -1;
@@ -145,7 +146,11 @@ std::vector<DetectedPlane> DetectRansac(const DepthImage& depth, const PinholeCa
   s.z.clear();
   s.pixel.clear();
   s.grid_of_point.clear();
-  s.point_of_grid.assign(static_cast<size_t>(sw) * sh, -1);
+  // The sampled grid is padded by `pad` empty cells on every side so that the connectivity
+  // search needs no bounds checks (neighbours are fixed index offsets).
+  const int pad = cfg.connectivity_radius;
+  const int pw = sw + 2 * pad, ph = sh + 2 * pad;
+  s.point_of_grid.assign(static_cast<size_t>(pw) * ph, -1);
   const float inv_scale = static_cast<float>(1.0 / depth.depth_scale);
   const float zmin = static_cast<float>(pre.min_depth_m),
               zmax = static_cast<float>(pre.max_depth_m);
@@ -166,7 +171,7 @@ std::vector<DetectedPlane> DetectRansac(const DepthImage& depth, const PinholeCa
       s.y.push_back(yf * z);
       s.z.push_back(z);
       s.pixel.push_back(v * W + i * st);
-      s.grid_of_point.push_back(j * sw + i);
+      s.grid_of_point.push_back((j + pad) * pw + i + pad);
     }
   }
   // Optional voxel grid: keep the first point of every occupied voxel.
@@ -225,6 +230,12 @@ std::vector<DetectedPlane> DetectRansac(const DepthImage& depth, const PinholeCa
   const double log_fail = std::log(1.0 - cfg.confidence);
   const float gap2 = static_cast<float>(cfg.connectivity_max_gap_m * cfg.connectivity_max_gap_m);
   const int rad = cfg.connectivity_radius;
+  std::vector<int> offsets;  // neighbour offsets on the padded grid
+  for (int dj = -rad; dj <= rad; ++dj) {
+    for (int di = -rad; di <= rad; ++di) {
+      if (di != 0 || dj != 0) offsets.push_back(dj * pw + di);
+    }
+  }
   const int local = cfg.local_sampling_radius;
   for (int round = 0; round < cfg.max_planes; ++round) {
     const int nrem = static_cast<int>(s.remaining.size());
@@ -249,8 +260,8 @@ std::vector<DetectedPlane> DetectRansac(const DepthImage& depth, const PinholeCa
       if (local > 0) {
         // NAPSAC-style local sampling: the other two points come from a's image neighbourhood,
         // so small planes (a floor strip) are hit with far fewer draws than uniform sampling.
-        b = LocalPoint(s, rng, a, local, sw, sh);
-        c = LocalPoint(s, rng, a, local, sw, sh);
+        b = LocalPoint(s, rng, a, local, sw, sh, pad);
+        c = LocalPoint(s, rng, a, local, sw, sh, pad);
         if (b < 0 || c < 0) continue;
       } else {
         b = s.remaining[rng.Below(nrem)];
@@ -278,11 +289,11 @@ std::vector<DetectedPlane> DetectRansac(const DepthImage& depth, const PinholeCa
     // Least-squares refit on the inliers, then the final inlier set of the refined plane.
     Eigen::Vector3f n(best_h.nx, best_h.ny, best_h.nz);
     float d = best_h.d;
-    PlaneStats stats = CollectInliers(s, n, d, eps);
-    if (const auto fit = stats.Fit()) {
+    const PlaneStats first = CollectInliers(s, n, d, eps);
+    if (const auto fit = first.Fit()) {
       n = fit->plane.normal.cast<float>();
       d = static_cast<float>(fit->plane.d);
-      stats = CollectInliers(s, n, d, eps);
+      CollectInliers(s, n, d, eps);
     }
     if (static_cast<int>(s.inliers.size()) < cfg.min_inliers) break;
     for (const int32_t i : s.inliers) s.stamp[i] = round;
@@ -314,21 +325,14 @@ std::vector<DetectedPlane> DetectRansac(const DepthImage& depth, const PinholeCa
         for (size_t qi = 0; qi < s.queue.size(); ++qi) {
           const int32_t p = s.queue[qi];
           const int g = s.grid_of_point[p];
-          const int gi = g % sw, gj = g / sw;
-          for (int dj = -rad; dj <= rad; ++dj) {
-            const int jj = gj + dj;
-            if (jj < 0 || jj >= sh) continue;
-            for (int di = -rad; di <= rad; ++di) {
-              const int ii = gi + di;
-              if (ii < 0 || ii >= sw || (di == 0 && dj == 0)) continue;
-              const int32_t q = s.point_of_grid[jj * sw + ii];
-              if (q < 0 || s.stamp[q] != round || s.visited[q] == round) continue;
-              const float ex = s.x[q] - s.x[p], ey = s.y[q] - s.y[p], ez = s.z[q] - s.z[p];
-              if (ex * ex + ey * ey + ez * ez > gap2) continue;
-              s.visited[q] = round;
-              s.piece[q] = piece;
-              s.queue.push_back(q);
-            }
+          for (const int off : offsets) {
+            const int32_t q = s.point_of_grid[g + off];
+            if (q < 0 || s.stamp[q] != round || s.visited[q] == round) continue;
+            const float ex = s.x[q] - s.x[p], ey = s.y[q] - s.y[p], ez = s.z[q] - s.z[p];
+            if (ex * ex + ey * ey + ez * ez > gap2) continue;
+            s.visited[q] = round;
+            s.piece[q] = piece;
+            s.queue.push_back(q);
           }
         }
         s.piece_sizes.push_back(static_cast<int32_t>(s.queue.size()));

@@ -64,9 +64,10 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
   // Known gravity: from the world frame through the pose, or as given for unposed frames.
   std::optional<Eigen::Vector3d> up_given;
   if (gravity_world_) {
-    up_given = frame.T_world_camera
-                   ? Eigen::Vector3d(-(frame.T_world_camera->linear().transpose() * *gravity_world_))
-                   : Eigen::Vector3d(-*gravity_world_);
+    up_given =
+        frame.T_world_camera
+            ? Eigen::Vector3d(-(frame.T_world_camera->linear().transpose() * *gravity_world_))
+            : Eigen::Vector3d(-*gravity_world_);
   }
 
   // Stage 3: fusion (validated, labelled planes), or labels from geometry alone (`none`).
@@ -91,8 +92,8 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
                                                        config_.validation.gravity_prior_tol_deg);
       up = components::EstimateUp(r.planes, rough.candidates, config_.validation);
     }
-    auto labels =
-        components::LabelFromGeometry(r.planes, up.up_cam, config_.validation.geometry_label_tol_deg);
+    auto labels = components::LabelFromGeometry(r.planes, up.up_cam,
+                                                config_.validation.geometry_label_tol_deg);
     candidates = std::move(labels.candidates);
     rejected = std::move(labels.rejected);
     r.timings.fusion_ms = MsSince(t0);

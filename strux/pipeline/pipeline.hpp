@@ -24,11 +24,11 @@ namespace strux::pipeline {
 
 /// All stage configurations of the pipeline (YAML keys = field names, nested).
 struct PipelineConfig {
-  detection::PlaneDetectorConfig detector;      ///< Stage 1: geometric estimator.
-  semantics::SemanticPlanesConfig semantic;     ///< Stage 2: semantic planes.
-  components::FusionConfig fusion;              ///< Stage 3: geometric-semantic fusion.
-  components::ValidationConfig validation;      ///< Stage 4: dangling removal + validation.
-  KeyframeConfig keyframes;                     ///< Which frames the runtime processes.
+  detection::PlaneDetectorConfig detector;   ///< Stage 1: geometric estimator.
+  semantics::SemanticPlanesConfig semantic;  ///< Stage 2: semantic planes.
+  components::FusionConfig fusion;           ///< Stage 3: geometric-semantic fusion.
+  components::ValidationConfig validation;   ///< Stage 4: dangling removal + validation.
+  KeyframeConfig keyframes;                  ///< Which frames the runtime processes.
 
   void Validate() const {
     detector.Validate();
@@ -82,13 +82,13 @@ struct FrameResult {
                                                     ///< pixels in u and v (detector stride).
   std::vector<DetectedPlane> planes;                ///< Stage 1: geometric planes Pi.
   std::vector<semantics::SemanticPlane> semantic_planes;  ///< Stage 2: Pi_Psi.
-  bool has_segmentation = false;                    ///< False for the `none` backend.
-  std::vector<components::Component> components;    ///< Walls and floors (Pi_kappa).
-  std::vector<components::RejectedPlane> rejected;  ///< Every other plane with its reason.
-  Eigen::Vector3d up_cam = -Eigen::Vector3d::UnitY();  ///< Up used, camera frame.
+  bool has_segmentation = false;                          ///< False for the `none` backend.
+  std::vector<components::Component> components;          ///< Walls and floors (Pi_kappa).
+  std::vector<components::RejectedPlane> rejected;        ///< Every other plane with its reason.
+  Eigen::Vector3d up_cam = -Eigen::Vector3d::UnitY();     ///< Up used, camera frame.
   components::UpSource up_source = components::UpSource::kPrior;  ///< Where up came from.
-  std::optional<double> floor_height_m;             ///< Floor reference used (see validation).
-  StageTimings timings;                             ///< Per-stage wall-clock times.
+  std::optional<double> floor_height_m;  ///< Floor reference used (see validation).
+  StageTimings timings;                  ///< Per-stage wall-clock times.
 };
 
 /// The per-frame pipeline. Holds the stage objects and the sequence state (the lowest floor).

@@ -57,8 +57,7 @@ SemanticResult RunSemantic(Pipeline& pipeline, semantics::Segmenter* segmenter,
   const auto t0 = Clock::now();
   semantics::LabelMap labels;
   if (segmenter) labels = segmenter->Segment(frame);
-  const double segment_ms =
-      std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  const double segment_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   SemanticResult s = pipeline.ExtractSemantics(frame, labels);
   s.segment_ms = segment_ms;
   return s;

@@ -100,8 +100,8 @@ ClassMap ClassMap::Preset(const std::string& preset_name) {
   } else {
     std::string valid;
     for (const auto& n : PresetNames()) valid += (valid.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("unknown class map preset '" + preset_name + "' (presets: " +
-                                valid + ", or a YAML file)");
+    throw std::invalid_argument("unknown class map preset '" + preset_name +
+                                "' (presets: " + valid + ", or a YAML file)");
   }
   m.Validate();
   return m;

@@ -24,12 +24,12 @@ enum class SemanticClass : uint8_t {
 
 /// Maps the class ids of one label set to SemanticClass.
 struct ClassMap {
-  std::string name = "custom";   ///< Preset or file name, for messages.
-  int num_classes = 0;           ///< Valid ids are 0 .. num_classes-1.
-  std::vector<int> wall;         ///< Ids meaning wall.
-  std::vector<int> floor;        ///< Ids meaning floor.
-  std::vector<int> ceiling;      ///< Ids meaning ceiling.
-  std::vector<int> ignore;       ///< Ids meaning "no label" (e.g. 0 in NYU40, 255 void).
+  std::string name = "custom";  ///< Preset or file name, for messages.
+  int num_classes = 0;          ///< Valid ids are 0 .. num_classes-1.
+  std::vector<int> wall;        ///< Ids meaning wall.
+  std::vector<int> floor;       ///< Ids meaning floor.
+  std::vector<int> ceiling;     ///< Ids meaning ceiling.
+  std::vector<int> ignore;      ///< Ids meaning "no label" (e.g. 0 in NYU40, 255 void).
 
   /// Throws std::invalid_argument for num_classes <= 0 or ids outside [0, num_classes) or listed
   /// twice.

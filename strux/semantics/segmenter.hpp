@@ -14,9 +14,9 @@ namespace strux::semantics {
 
 /// Per-pixel segmentation of one frame, at the frame's resolution.
 struct LabelMap {
-  Image<uint16_t> labels;      ///< Class id per pixel (ids of the backend's class map).
-  Image<float> confidence;     ///< Confidence per pixel in [0, 1]; same size as labels.
-  Image<uint16_t> instances;   ///< Instance id per pixel (0 = none); empty when not available.
+  Image<uint16_t> labels;     ///< Class id per pixel (ids of the backend's class map).
+  Image<float> confidence;    ///< Confidence per pixel in [0, 1]; same size as labels.
+  Image<uint16_t> instances;  ///< Instance id per pixel (0 = none); empty when not available.
 
   /// True when no segmentation is available (the `none` backend).
   bool empty() const { return labels.empty(); }

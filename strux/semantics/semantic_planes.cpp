@@ -22,8 +22,7 @@ struct Sample {
 };
 
 bool IsBuildingClass(SemanticClass c) {
-  return c == SemanticClass::kWall || c == SemanticClass::kFloor ||
-         c == SemanticClass::kCeiling;
+  return c == SemanticClass::kWall || c == SemanticClass::kFloor || c == SemanticClass::kCeiling;
 }
 
 uint64_t Mix(uint64_t x) {  // splitmix64 finaliser: decorrelates seeds
@@ -80,12 +79,12 @@ std::optional<WeightedFit> FitWeighted(const std::vector<Sample>& samples,
 }  // namespace
 
 struct SemanticPlaneExtractor::Scratch {
-  std::vector<int> grid;            // sample index per grid cell, -1 none
+  std::vector<int> grid;  // sample index per grid cell, -1 none
   std::vector<Sample> samples;
-  std::vector<int> segment_of;      // segment per sample
-  std::vector<int> seg_start;       // segments as ranges of seg_members
+  std::vector<int> segment_of;  // segment per sample
+  std::vector<int> seg_start;   // segments as ranges of seg_members
   std::vector<int> seg_members;
-  std::vector<int> queue;           // explicit BFS queue
+  std::vector<int> queue;  // explicit BFS queue
   std::vector<uint8_t> is_in;
   std::vector<int> remaining, rest, eval, inliers;
 };
@@ -210,7 +209,8 @@ SemanticPlanesResult SemanticPlaneExtractor::Extract(const LabelMap& labels,
     sc.seg_members.resize(static_cast<size_t>(fill.back()));
     for (size_t k = 0; k < ns; ++k) {
       const int g = sc.segment_of[k];
-      if (g >= 0) sc.seg_members[static_cast<size_t>(fill[static_cast<size_t>(g)]++)] = static_cast<int>(k);
+      if (g >= 0)
+        sc.seg_members[static_cast<size_t>(fill[static_cast<size_t>(g)]++)] = static_cast<int>(k);
     }
   }
   const int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};

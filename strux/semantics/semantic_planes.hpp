@@ -33,10 +33,10 @@ struct SemanticPlanesConfig {
   int ransac_eval_samples = 400;       ///< Points scoring each hypothesis (subset, for speed).
   double inlier_sigmas = 3.0;          ///< Inlier band in units of the depth noise sigma(z).
   double min_inlier_threshold_m = 0.015;  ///< Inlier band floor, metres.
-  double noise_sigma0_m = 0.0012;      ///< Depth noise sigma(z) = s0 + s2 (z - z0)^2: s0, metres.
+  double noise_sigma0_m = 0.0012;  ///< Depth noise sigma(z) = s0 + s2 (z - z0)^2: s0, metres.
   double noise_quadratic_per_m = 0.0019;  ///< s2, 1/metres.
-  double noise_z0_m = 0.4;             ///< z0, metres.
-  uint32_t seed = 1;                   ///< RANSAC seed (mixed with the frame index).
+  double noise_z0_m = 0.4;                ///< z0, metres.
+  uint32_t seed = 1;                      ///< RANSAC seed (mixed with the frame index).
 
   void Validate() const {
     if (stride_px < 1 || min_segment_samples < 3 || min_plane_samples < 3 ||
@@ -76,9 +76,9 @@ struct SemanticPlanesConfig {
 /// A labelled plane from one segment of the label map (an element of Pi_Psi).
 struct SemanticPlane {
   SemanticClass label = SemanticClass::kNone;  ///< Wall, floor or ceiling.
-  int class_id = -1;             ///< Most frequent raw class id of the segment.
-  int instance_id = 0;           ///< Instance id when the segment came from an instance map.
-  Plane plane_cam;               ///< Canonical camera-frame plane (d > 0).
+  int class_id = -1;                           ///< Most frequent raw class id of the segment.
+  int instance_id = 0;  ///< Instance id when the segment came from an instance map.
+  Plane plane_cam;      ///< Canonical camera-frame plane (d > 0).
   Eigen::Vector3d centroid_cam = Eigen::Vector3d::Zero();  ///< Weighted inlier centroid, m.
   double normal_std_deg = 0.0;   ///< Angular std of the normal from the weighted fit, degrees.
   double offset_std_m = 0.0;     ///< Std of d from the weighted fit, metres.
@@ -91,7 +91,7 @@ struct SemanticPlane {
 struct SemanticPlanesResult {
   std::vector<SemanticPlane> planes;  ///< Labelled planes.
   Image<uint8_t> class_image;  ///< SemanticClass per full-resolution pixel (kNone where no label).
-  bool has_segmentation = false;      ///< False for an empty LabelMap (the `none` backend).
+  bool has_segmentation = false;  ///< False for an empty LabelMap (the `none` backend).
 };
 
 /// Class filtration + weighted RANSAC per segment. Segments are instances (when the label map

@@ -57,7 +57,8 @@ TEST(Fuse, KeepsLabelledWallRejectsFurniture) {
   for (const auto& r : k.fused.rejected) {
     const auto& p = k.planes[static_cast<size_t>(r.plane_index)];
     const int label = LabelOfRect(k, p);
-    if (label == testing::kNyuTable && std::abs(p.plane_cam.normal.dot(-Eigen::Vector3d::UnitY())) > 0.5)
+    if (label == testing::kNyuTable &&
+        std::abs(p.plane_cam.normal.dot(-Eigen::Vector3d::UnitY())) > 0.5)
       ++table_seen;  // the table top (horizontal)
     if (label == testing::kNyuCabinet) ++cupboard_seen;
     if (label == testing::kNyuTable || label == testing::kNyuCabinet) {
@@ -78,16 +79,19 @@ TEST(Fuse, GeometryDisagreementIsNotAMatch) {
   const int idx = k.fused.validated[0].plane_index;
   auto planes = k.planes;
   planes[static_cast<size_t>(idx)].plane_cam.d += 0.5;
-  const auto fused = Fuse(planes, k.semantic, k.lf.frame.camera.width, k.lf.frame.camera.height,
-                          FusionConfig{});
+  const auto fused =
+      Fuse(planes, k.semantic, k.lf.frame.camera.width, k.lf.frame.camera.height, FusionConfig{});
   for (const auto& c : fused.validated) EXPECT_NE(c.plane_index, idx);
   bool found = false;
   for (const auto& r : fused.rejected) found |= r.plane_index == idx;
   EXPECT_TRUE(found);
 }
 
-TEST(Fuse, AssignmentIsOneToOne) {
-  const auto k = FuseKitchen(testing::KitchenPose());
+TEST(Fuse, AssignmentIsOneToOneWithoutFragments) {
+  auto k = FuseKitchen(testing::KitchenPose());
+  FusionConfig fc;
+  fc.accept_fragments = false;
+  k.fused = Fuse(k.planes, k.semantic, k.lf.frame.camera.width, k.lf.frame.camera.height, fc);
   std::vector<int> used;
   for (const auto& m : k.fused.matches) {
     for (const int u : used) EXPECT_NE(u, m.semantic_index);
@@ -208,15 +212,16 @@ TEST(StructuralValidator, KnownCameraHeightRejectsTableWithoutAFloor) {
 
 TEST(StructuralValidator, WallChecksAndDanglingRemoval) {
   const std::vector<DetectedPlane> planes = {
-      MakePlane(Tilted(0), 1.5),                   // floor
-      MakePlane({0, -0.5, -1}, 3.0),               // "wall" tilted ~27 deg
-      MakePlane({1, 0, -1}, 2.0),                  // vertical wall
-      MakePlane(-Tilted(0), 1.2),                  // ceiling
-      MakePlane({0, 0, -1}, 2.5)};                 // furniture
-  const std::vector<Candidate> cands = {
-      {0, SemanticClass::kFloor, 0, 1.0}, {1, SemanticClass::kWall, 1, 1.0},
-      {2, SemanticClass::kWall, 2, 1.0}, {3, SemanticClass::kCeiling, 3, 1.0},
-      {4, SemanticClass::kOther, -1, 1.0}};
+      MakePlane(Tilted(0), 1.5),      // floor
+      MakePlane({0, -0.5, -1}, 3.0),  // "wall" tilted ~27 deg
+      MakePlane({1, 0, -1}, 2.0),     // vertical wall
+      MakePlane(-Tilted(0), 1.2),     // ceiling
+      MakePlane({0, 0, -1}, 2.5)};    // furniture
+  const std::vector<Candidate> cands = {{0, SemanticClass::kFloor, 0, 1.0},
+                                        {1, SemanticClass::kWall, 1, 1.0},
+                                        {2, SemanticClass::kWall, 2, 1.0},
+                                        {3, SemanticClass::kCeiling, 3, 1.0},
+                                        {4, SemanticClass::kOther, -1, 1.0}};
   const StructuralValidator v(ValidationConfig{});
   const auto res = v.Validate(planes, cands, UprightContext());
   ASSERT_EQ(res.components.size(), 2u);
@@ -250,17 +255,15 @@ TEST(GeometryLabels, HorizontalIsFloorVerticalIsWallObliqueIsRejected) {
 TEST(EstimateUp, FromFloorOrFromTwoWalls) {
   const ValidationConfig c;
   const Eigen::Vector3d up = Tilted(12);
-  const auto from_floor =
-      EstimateUp({MakePlane(up, 1.5)}, {{0, SemanticClass::kFloor, 0, 1.0}}, c);
+  const auto from_floor = EstimateUp({MakePlane(up, 1.5)}, {{0, SemanticClass::kFloor, 0, 1.0}}, c);
   EXPECT_EQ(from_floor.source, UpSource::kFloor);
   EXPECT_LT(std::acos(std::min(1.0, from_floor.up_cam.dot(up))), 1e-6);
   // Two walls, both perpendicular to `up`.
   const Eigen::Vector3d w1 = up.cross(Eigen::Vector3d::UnitX()).normalized();
   const Eigen::Vector3d w2 = (Eigen::Vector3d::UnitX() + 0.3 * w1).normalized();
-  const auto from_walls = EstimateUp({MakePlane(w1, 2.0), MakePlane(w2, 3.0)},
-                                     {{0, SemanticClass::kWall, 0, 1.0},
-                                      {1, SemanticClass::kWall, 1, 1.0}},
-                                     c);
+  const auto from_walls =
+      EstimateUp({MakePlane(w1, 2.0), MakePlane(w2, 3.0)},
+                 {{0, SemanticClass::kWall, 0, 1.0}, {1, SemanticClass::kWall, 1, 1.0}}, c);
   EXPECT_EQ(from_walls.source, UpSource::kWalls);
   EXPECT_GT(from_walls.up_cam.dot(up), std::cos(0.5 * M_PI / 180.0));
 }

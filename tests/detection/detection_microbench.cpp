@@ -3,10 +3,13 @@
 /// Real frames: the 50 redkitchen frames (7-Scenes, 640x480), one frame per iteration, cycling.
 /// Analytic: a noisy 640x480 box-room frame. Run on one core for the per-frame figures:
 ///   taskset -c 0 build-detection/bin/detection_microbench --benchmark_repetitions=5
-/// (the *_median rows are the median over repetitions of the mean time per frame).
+/// (the *_median rows are the median over repetitions of the mean time per frame; the
+/// median_cpu_ms counter is the median per-frame thread CPU time over all frames).
 
 #include <benchmark/benchmark.h>
+#include <time.h>
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,6 +23,13 @@ namespace {
 using strux::detection::Method;
 using strux::detection::PlaneDetector;
 using strux::detection::PlaneDetectorConfig;
+
+/// CPU time of the calling thread, milliseconds.
+double ThreadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
 
 const std::optional<std::vector<strux::RgbdFrame>>& Frames() {
   static const auto frames = strux::testing::LoadRedkitchen(
@@ -38,14 +48,20 @@ void RunReal(benchmark::State& state, Method method, int stride) {
   cfg.preprocess.stride_px = stride;
   PlaneDetector detector(cfg);
   size_t i = 0, planes = 0;
+  std::vector<double> cpu_ms;
   for (auto _ : state) {
     const auto& f = (*frames)[i++ % frames->size()];
+    const double t0 = ThreadCpuMs();
     auto res = detector.Detect(f.depth, f.camera);
+    cpu_ms.push_back(ThreadCpuMs() - t0);
     planes += res.planes.size();
     benchmark::DoNotOptimize(res);
   }
   state.counters["planes/frame"] =
       benchmark::Counter(static_cast<double>(planes) / static_cast<double>(state.iterations()));
+  // Median per-frame thread CPU time: robust to other processes sharing the core.
+  std::nth_element(cpu_ms.begin(), cpu_ms.begin() + cpu_ms.size() / 2, cpu_ms.end());
+  state.counters["median_cpu_ms"] = benchmark::Counter(cpu_ms[cpu_ms.size() / 2]);
 }
 
 void RunAnalytic(benchmark::State& state, Method method) {

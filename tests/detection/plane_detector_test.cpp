@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -388,6 +389,7 @@ TEST_F(RealData, OrganizedFindsRealFloorInNearlyAllFrames) {
   ASSERT_EQ(frames_->size(), 50u);
   const int hits = RedkitchenFloorHits(Method::kOrganized, *frames_, floor_);
   RecordProperty("floor_hits", hits);
+  std::printf("organized: real floor found in %d/50 redkitchen frames\n", hits);
   EXPECT_GE(hits, kOrganizedMinFloorHits);
 }
 
@@ -395,6 +397,7 @@ TEST_F(RealData, RansacFindsRealFloorInMostFrames) {
   if (!frames_) GTEST_SKIP() << "redkitchen data absent";
   const int hits = RedkitchenFloorHits(Method::kRansac, *frames_, floor_);
   RecordProperty("floor_hits", hits);
+  std::printf("ransac: real floor found in %d/50 redkitchen frames\n", hits);
   EXPECT_GE(hits, kRansacMinFloorHits);
 }
 

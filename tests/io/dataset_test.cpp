@@ -229,6 +229,24 @@ TEST(TumDataset, IsLazy) {
   EXPECT_NO_THROW(OpenDataset("tum:" + dir, no_color)->Read(2));
 }
 
+TEST(TumDataset, OpensALongIndexWithoutTouchingImages) {
+  // 20,000 frames listed, no image on disk: opening parses the index only; each frame fails
+  // only when it is read.
+  TempDir tmp;
+  const std::string dir = tmp.Sub("long");
+  std::string depth, rgb;
+  for (int i = 0; i < 20000; ++i) {
+    const std::string t = strux::testing::Stamp(100.0 + i / 30.0);
+    depth += t + " depth/" + t + ".png\n";
+    rgb += t + " rgb/" + t + ".png\n";
+  }
+  WriteText(dir + "/depth.txt", depth);
+  WriteText(dir + "/rgb.txt", rgb);
+  const auto ds = OpenDataset("tum:" + dir);
+  ASSERT_EQ(ds->size(), 20000u);
+  EXPECT_THROW(ds->Read(19999), BadFrameError);
+}
+
 TEST(IclDataset, DefaultsAndAutoDetection) {
   TempDir tmp;
   const std::string dir = tmp.Sub("living_room_traj0");

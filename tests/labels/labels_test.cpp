@@ -66,7 +66,7 @@ TEST_F(ClassMapYaml, BadFilesNameTheFileAndProblem) {
   std::ofstream(path) << "wall: [1]\n";
   EXPECT_THROW(LoadClassMap(path), InputError);  // no num_classes
   std::ofstream(path) << "num_classes: [5\n";
-  EXPECT_THROW(LoadClassMap(path), InputError);  // malformed
+  EXPECT_THROW(LoadClassMap(path), InputError);      // malformed
   EXPECT_THROW(LoadClassMap("ade21k"), InputError);  // neither preset nor file
 }
 

@@ -36,8 +36,7 @@ class TinyModel : public ::testing::Test {
                         const std::string& output = "logits", int num_classes = 4) {
     std::ofstream(ModelYamlPath(model.string()))
         << "input_width: 8\ninput_height: 8\nmean: [0, 0, 0]\nstd: [255, 255, 255]\n"
-        << "output: " << output << "\nnum_classes: " << num_classes
-        << "\nclasses: tiny.yaml\n"
+        << "output: " << output << "\nnum_classes: " << num_classes << "\nclasses: tiny.yaml\n"
         << extra;
     std::ofstream(model.parent_path() / "tiny.yaml")
         << "name: tiny\nnum_classes: " << num_classes << "\nwall: [0]\nfloor: [1]\n";

@@ -1,9 +1,10 @@
+#include "strux/pipeline/pipeline.hpp"
+
 #include <gtest/gtest.h>
 
 #include <deque>
 
 #include "strux/pipeline/keyframes.hpp"
-#include "strux/pipeline/pipeline.hpp"
 #include "strux/pipeline/runtime.hpp"
 #include "tests/semantics/labelled_scene.hpp"
 
@@ -96,7 +97,9 @@ TEST(Pipeline, KitchenGivesWallsAndFloorButNoFurniture) {
   int floors = 0, walls = 0;
   for (const auto& c : r.components) {
     const int label =
-        testing::KitchenScene().rects[static_cast<size_t>(testing::RectOf(seq[0], r.planes[c.plane_index]))].label;
+        testing::KitchenScene()
+            .rects[static_cast<size_t>(testing::RectOf(seq[0], r.planes[c.plane_index]))]
+            .label;
     if (c.label == SemanticClass::kFloor) {
       EXPECT_EQ(label, testing::kNyuFloor);
       ++floors;
@@ -129,10 +132,13 @@ TEST(Pipeline, GeometryOnlyRejectsTableTop) {
   for (const auto& c : r.components) {
     if (c.label != SemanticClass::kFloor) continue;
     ++floors;
-    EXPECT_EQ(testing::KitchenScene().rects[static_cast<size_t>(testing::RectOf(seq[0], r.planes[c.plane_index]))].label,
+    EXPECT_EQ(testing::KitchenScene()
+                  .rects[static_cast<size_t>(testing::RectOf(seq[0], r.planes[c.plane_index]))]
+                  .label,
               testing::kNyuFloor);
   }
-  for (const auto& rj : r.rejected) table_rejected |= rj.reason == components::RejectReason::kAboveFloor;
+  for (const auto& rj : r.rejected)
+    table_rejected |= rj.reason == components::RejectReason::kAboveFloor;
   EXPECT_EQ(floors, 1);
   EXPECT_TRUE(table_rejected);
 }

@@ -82,8 +82,8 @@ inline std::vector<DetectedPlane> PlanesFromRects(const LabelledFrame& lf, int m
     const double z = lf.frame.depth.MetresAt(i);
     if (z <= 0.0) continue;
     auto& e = by_rect[lf.rect_index[i]];
-    e.first.Add(lf.frame.camera.Backproject(static_cast<double>(i % W),
-                                            static_cast<double>(i / W), z));
+    e.first.Add(
+        lf.frame.camera.Backproject(static_cast<double>(i % W), static_cast<double>(i / W), z));
     e.second.push_back(static_cast<int32_t>(i));
   }
   std::vector<DetectedPlane> planes;

@@ -104,7 +104,7 @@ TEST(SemanticPlaneExtractor, RecoversLabelledPlanesOfTheRoom) {
     // Compare with the true plane of the matching label closest in angle.
     double best = 180.0, best_off = 1e9;
     for (const auto& rect : scene.rects) {
-      const int want = sp.label == SemanticClass::kWall ? testing::kNyuWall
+      const int want = sp.label == SemanticClass::kWall    ? testing::kNyuWall
                        : sp.label == SemanticClass::kFloor ? testing::kNyuFloor
                                                            : testing::kNyuCeiling;
       if (rect.label != want) continue;
