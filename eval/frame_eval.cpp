@@ -1,10 +1,6 @@
 #include "eval/frame_eval.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <map>
 #include <utility>
@@ -66,18 +62,6 @@ Counts EvaluateFrame(const std::vector<GtView>& gt, const Image<int>& gt_compone
     if (gt[g].pixels < config.min_visible_pixels) continue;
     ++c.visible;
     (gt_taken[g] ? c.tp : c.fn)++;
-  }
-  if (getenv("STRUX_EVAL_DEBUG")) {
-    for (size_t d = 0; d < detections.size(); ++d) {
-      if (det_credit[d] || det_dontcare[d]) continue;
-      fprintf(stderr, "FP %s d=%.2f n=(%.2f %.2f %.2f):", detections[d].label.c_str(), detections[d].plane_cam.d, detections[d].plane_cam.normal.x(), detections[d].plane_cam.normal.y(), detections[d].plane_cam.normal.z());
-      for (size_t g = 0; g < gt.size(); ++g) {
-        const auto it = inter.find({detections[d].mask_id, gt[g].component_id});
-        if (it == inter.end()) continue;
-        fprintf(stderr, " [gt%d %s px=%d ang=%.1f off=%.2f cov=%.2f taken=%d]", gt[g].component_id, gt[g].label.c_str(), gt[g].pixels, detections[d].plane_cam.AngleDeg(gt[g].plane_cam), std::abs(detections[d].plane_cam.d - gt[g].plane_cam.d), double(it->second)/gt[g].pixels, gt_taken[g]);
-      }
-      fprintf(stderr, "\n");
-    }
   }
   for (size_t d = 0; d < detections.size(); ++d) {
     if (det_credit[d])

@@ -25,7 +25,7 @@ struct FusionConfig {
   double offset_scale_m = 0.10;     ///< Offset at which the offset factor is exp(-1/2).
   double min_score = 0.25;          ///< Least score (overlap x angle x offset factors) to match.
   int max_overlap_samples = 4000;   ///< Inliers sampled per plane to measure the overlap.
-  bool accept_fragments = true;     ///< Also validate further geometric pieces that match an
+  bool accept_fragments = false;    ///< Also validate further geometric pieces that match an
                                     ///< already assigned semantic plane (one-to-many).
 
   void Validate() const {

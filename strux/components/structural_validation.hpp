@@ -29,9 +29,9 @@ struct ValidationConfig {
   int min_inliers = 0;                    ///< Fewest inlier pixels of a component.
   bool merge_coplanar_floors = true;      ///< Floor pieces of one plane (split by furniture)
                                           ///< become one component.
-  bool merge_coplanar_walls = true;       ///< Same for walls (off: a door splits wall components).
-  double merge_angle_deg = 5.0;           ///< Coplanar: normals within this angle, degrees.
-  double merge_offset_m = 0.08;           ///< Coplanar: offsets within this distance, metres.
+  bool merge_coplanar_walls = false;      ///< Same for walls (off: a door splits wall components).
+  double merge_angle_deg = 4.0;           ///< Coplanar: normals within this angle, degrees.
+  double merge_offset_m = 0.05;           ///< Coplanar: offsets within this distance, metres.
   double geometry_label_tol_deg = 30.0;   ///< `none`: planes within this of horizontal/vertical
                                           ///< become floor/wall candidates (then validated).
   double gravity_prior_tol_deg = 45.0;    ///< Gravity estimation: planes within this of the prior
