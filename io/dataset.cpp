@@ -375,6 +375,44 @@ PinholeCamera TumCamera(const std::string& dir) {
   return {525.0, 525.0, 319.5, 239.5, 640, 480};
 }
 
+/// The camera of a strux synth `intrinsics.txt` ("fx fy cx cy width height" in pixels, '#'
+/// comment lines; width and height optional). Throws BadDatasetError naming the file.
+PinholeCamera ReadIntrinsicsTxt(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw BadDatasetError(path, "cannot open file");
+  std::vector<double> v;
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream ss(line);
+    std::string tok;
+    while (ss >> tok) {
+      double x = 0.0;
+      if (!ParseDouble(tok, x) || !std::isfinite(x))
+        throw BadDatasetError(path, "not a number: '" + tok + "'");
+      v.push_back(x);
+    }
+  }
+  if (v.size() != 4 && v.size() != 6) {
+    throw BadDatasetError(path, "expected fx fy cx cy [width height] (4 or 6 numbers), got " +
+                                    std::to_string(v.size()));
+  }
+  PinholeCamera cam{v[0], v[1], v[2], v[3], 640, 480};
+  if (v.size() == 6) {
+    if (v[4] < 1 || v[5] < 1 || v[4] != std::floor(v[4]) || v[5] != std::floor(v[5]))
+      throw BadDatasetError(path, "width and height must be positive integers");
+    cam.width = static_cast<int>(v[4]);
+    cam.height = static_cast<int>(v[5]);
+  }
+  try {
+    cam.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw BadDatasetError(path, e.what());
+  }
+  return cam;
+}
+
 /// A trajectory file of the folder: groundtruth.txt, else a single ICL-NUIM *.gt.freiburg.
 std::optional<std::string> FindTrajectory(const std::string& dir) {
   const fs::path gt = fs::path(dir) / "groundtruth.txt";
@@ -448,8 +486,13 @@ std::unique_ptr<Dataset> OpenTumLayout(const std::string& kind, const std::strin
   std::optional<Eigen::Vector3d> gravity;
   if (fs::exists(root / "gravity.txt")) gravity = ReadGravity((root / "gravity.txt").string());
 
+  // intrinsics.txt (written by strux synth) beats the folder-name guess; --intrinsics beats
+  // both (applied in Finish).
+  const fs::path kpath = root / "intrinsics.txt";
   const PinholeCamera cam =
-      kind == "icl" ? PinholeCamera{481.2, -480.0, 319.5, 239.5, 640, 480} : TumCamera(dir);
+      fs::exists(kpath) ? ReadIntrinsicsTxt(kpath.string())
+      : kind == "icl"   ? PinholeCamera{481.2, -480.0, 319.5, 239.5, 640, 480}
+                        : TumCamera(dir);
   return Finish(kind, dir, std::move(frames), cam, 5000.0, ColorSize::kMustMatch, gravity, options);
 }
 

@@ -25,8 +25,8 @@ struct NullFieldVisitor {
   void operator()(const char*, F&) {}
 };
 template <typename T>
-struct HasVisitFields<T, std::void_t<decltype(T::VisitFields(std::declval<T&>(),
-                                                             std::declval<NullFieldVisitor&>()))>>
+struct HasVisitFields<
+    T, std::void_t<decltype(T::VisitFields(std::declval<T&>(), std::declval<NullFieldVisitor&>()))>>
     : std::true_type {};
 
 /// A name table for an enum: pairs of value and name. Specialize `EnumNames<E>` with

@@ -13,10 +13,10 @@ namespace strux {
 /// A dense row-major image with `channels` interleaved values per pixel.
 template <typename T>
 struct Image {
-  int width = 0;          ///< Columns, in pixels.
-  int height = 0;         ///< Rows, in pixels.
-  int channels = 1;       ///< Interleaved values per pixel.
-  std::vector<T> data;    ///< width * height * channels values, row-major.
+  int width = 0;        ///< Columns, in pixels.
+  int height = 0;       ///< Rows, in pixels.
+  int channels = 1;     ///< Interleaved values per pixel.
+  std::vector<T> data;  ///< width * height * channels values, row-major.
 
   Image() = default;
   /// Allocates a width x height image filled with `fill`. Precondition: width, height >= 0.
@@ -26,7 +26,9 @@ struct Image {
   }
   bool empty() const { return data.empty(); }
   size_t pixels() const { return static_cast<size_t>(width) * height; }
-  T& at(int u, int v, int c = 0) { return data[(static_cast<size_t>(v) * width + u) * channels + c]; }
+  T& at(int u, int v, int c = 0) {
+    return data[(static_cast<size_t>(v) * width + u) * channels + c];
+  }
   const T& at(int u, int v, int c = 0) const {
     return data[(static_cast<size_t>(v) * width + u) * channels + c];
   }
@@ -38,8 +40,8 @@ using ColorImage = Image<uint8_t>;
 /// Raw depth as delivered by the sensor or dataset, with its scale.
 /// A raw value of 0 or 65535 means "no measurement" (7-Scenes uses 65535 as well as 0).
 struct DepthImage {
-  Image<uint16_t> raw;           ///< Raw depth values.
-  double depth_scale = 1000.0;   ///< Raw units per metre (1000 for mm, 5000 for TUM/ICL).
+  Image<uint16_t> raw;          ///< Raw depth values.
+  double depth_scale = 1000.0;  ///< Raw units per metre (1000 for mm, 5000 for TUM/ICL).
 
   int width() const { return raw.width; }
   int height() const { return raw.height; }

@@ -10,9 +10,9 @@
 /// the surface (the free-space side seen by the camera), so in the world frame d may be negative.
 
 #include <Eigen/Core>
-#include <algorithm>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -57,18 +57,18 @@ struct Plane {
 
 /// Least-squares plane fit result from PlaneStats::Fit.
 struct PlaneFit {
-  Plane plane;                       ///< Fitted plane, normal toward the origin of the frame.
-  Eigen::Vector3d centroid;          ///< Mean of the points, metres.
-  double mse_m2 = 0.0;               ///< Mean squared point-to-plane distance, m^2.
-  Eigen::Vector3d eigenvalues;       ///< Covariance eigenvalues, ascending, m^2.
-  Eigen::Matrix3d eigenvectors;      ///< Matching eigenvectors as columns (col 0 = normal).
+  Plane plane;                   ///< Fitted plane, normal toward the origin of the frame.
+  Eigen::Vector3d centroid;      ///< Mean of the points, metres.
+  double mse_m2 = 0.0;           ///< Mean squared point-to-plane distance, m^2.
+  Eigen::Vector3d eigenvalues;   ///< Covariance eigenvalues, ascending, m^2.
+  Eigen::Matrix3d eigenvectors;  ///< Matching eigenvectors as columns (col 0 = normal).
 };
 
 /// Running sums of 3D points (CAPE-style), so that merging two sets is O(1).
 /// Sums are kept relative to nothing (raw); double precision is ample for indoor ranges.
 struct PlaneStats {
-  double count = 0.0;                          ///< Number (or total weight) of points.
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();  ///< Sum of w p.
+  double count = 0.0;                                   ///< Number (or total weight) of points.
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();        ///< Sum of w p.
   Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();  ///< Sum of w p p^T.
 
   /// Adds point `p` with weight `w` (> 0).
@@ -114,10 +114,10 @@ struct DetectedPlane {
   Plane plane_cam;                     ///< Canonical plane in the camera frame (d > 0).
   std::vector<int32_t> inlier_pixels;  ///< Row-major pixel indices (v * width + u) of inliers.
   Eigen::Vector3d centroid_cam = Eigen::Vector3d::Zero();  ///< Inlier centroid, metres.
-  double rmse_m = 0.0;                 ///< RMS point-to-plane distance of the inliers, metres.
+  double rmse_m = 0.0;  ///< RMS point-to-plane distance of the inliers, metres.
   Eigen::Vector2d extent_m = Eigen::Vector2d::Zero();  ///< Major/minor side lengths, metres
                                                        ///< (sqrt(12 lambda), uniform-rectangle).
-  PlaneStats stats;                    ///< Running sums of the inlier points (camera frame).
+  PlaneStats stats;  ///< Running sums of the inlier points (camera frame).
 };
 
 /// Builds a DetectedPlane from the running sums of its inliers: least-squares plane, centroid,
