@@ -1,6 +1,7 @@
-/// strux demo: renders a small synthetic apartment sequence, reads it back through the TUM
-/// reader, runs the pipeline stages that exist (today: the geometric estimator) and compares the
-/// result with the exact ground truth.
+/// strux demo: renders a small synthetic apartment sequence (with label_pred/ and confidence/),
+/// reads it back through the TUM reader, runs the whole pipeline exactly as `strux detect
+/// --segmenter labels` does (RunComponentsDetect in apps/segmenter_options.hpp) and scores the
+/// components against the exact ground truth with the metric of `strux eval frames` (strux::eval).
 #include <malloc.h>
 #include <stdlib.h>
 
@@ -9,14 +10,18 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "apps/commands.hpp"
+#include "apps/segmenter_options.hpp"
+#include "eval/frame_eval.hpp"
+#include "eval/synth_eval.hpp"
+#include "io/components_writer.hpp"
 #include "io/dataset.hpp"
-#include "strux/detection/plane_detector.hpp"
 #include "synth/ground_truth.hpp"
 #include "synth/ground_truth_io.hpp"
 #include "synth/presets.hpp"
@@ -34,8 +39,11 @@ struct DemoOptions {
   uint64_t seed = 1;
   int frames = 60;
   double rate_hz = 5.0;
-  std::string method = "organized";
+  std::string seg_noise = "medium";
+  std::string method;
+  std::string config_path;
   bool keep = false;
+  bool sync = false;
   bool per_frame = true;
 };
 
@@ -43,29 +51,93 @@ double Ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-/// Visible / matched counts of one component type.
-struct Tally {
-  int visible = 0;
-  int matched = 0;
-  void Add(const synth::FrameMatchResult& r, const std::string& type) {
-    for (const auto& c : r.components) {
-      if (c.gt.type != type) continue;
-      ++visible;
-      matched += c.detected_index >= 0;
+/// Scores every pipeline result against the synth ground truth as it arrives (frame order) with
+/// eval::EvaluateFrame, per class, and prints one row per frame.
+class ScoringSink final : public pipeline::ResultSink {
+ public:
+  ScoringSink(const std::string& gt_dir, const synth::GroundTruthScene& scene,
+              const eval::FrameEvalConfig& cfg, bool print)
+      : gt_dir_(gt_dir), scene_(scene), cfg_(cfg), print_(print) {
+    for (const auto& s : scene.surfaces) {  // instance id -> component id
+      if (s.id < 0) continue;
+      if (static_cast<size_t>(s.id) >= to_comp_.size())
+        to_comp_.resize(static_cast<size_t>(s.id) + 1, -1);
+      to_comp_[static_cast<size_t>(s.id)] = s.component_id;
+    }
+    if (print_) {
+      std::printf("%5s %6s %5s %5s %6s %8s | %7s %7s %4s | %7s\n", "frame", "planes", "sem",
+                  "walls", "floors", "rejected", "wall TP", "floor TP", "FP", "pipe ms");
     }
   }
-  std::string Percent() const {
-    char buf[32];
-    std::snprintf(buf, sizeof(buf), "%5.1f%%", visible ? 100.0 * matched / visible : 0.0);
-    return buf;
+
+  void OnResult(const RgbdFrame& frame, const pipeline::FrameResult& r) override {
+    if (!frame.T_world_camera) throw std::runtime_error("strux demo: frame without a pose");
+    const Image<uint16_t> instance = synth::ReadInstanceImage(
+        synth::GroundTruthImagePath(gt_dir_, "instance", frame.color_name));
+    Image<int> comp_img(instance.width, instance.height, 1, -1);
+    for (size_t i = 0; i < instance.data.size(); ++i) {
+      const uint16_t id = instance.data[i];
+      if (id > 0 && id < to_comp_.size()) comp_img.data[i] = to_comp_[id];
+    }
+    const auto visible =
+        synth::VisibleComponents(scene_, instance, *frame.T_world_camera, 1, {"wall", "floor"});
+    const Image<uint16_t> mask = io::ComponentMask(r);
+    eval::Counts row, by_class[2];  // this frame: all, walls, floors
+    int k = 0;
+    for (const char* label : {"wall", "floor"}) {
+      std::vector<eval::GtView> gt;
+      for (const auto& vc : visible)
+        if (vc.type == label) gt.push_back({vc.component_id, vc.type, vc.plane_cam, vc.pixels});
+      std::vector<eval::DetectionView> det;
+      for (size_t i = 0; i < r.components.size(); ++i) {
+        const auto& c = r.components[i];
+        if (ToString(c.label) == std::string(label))
+          det.push_back({label, c.plane_cam, static_cast<int>(i) + 1});
+      }
+      const eval::Counts c = eval::EvaluateFrame(gt, comp_img, det, mask, cfg_);
+      per_class[label] += c;
+      by_class[k++] = c;
+      row += c;
+    }
+    planes += r.planes.size();
+    kept += r.components.size();
+    for (const auto& rp : r.rejected) ++reasons[ToString(rp.reason)];
+    rejected += r.rejected.size();
+    detect_ms.push_back(r.timings.detect_ms);
+    segment_ms.push_back(r.timings.segment_ms);
+    semantic_ms.push_back(r.timings.semantic_ms);
+    fusion_ms.push_back(r.timings.fusion_ms);
+    validation_ms.push_back(r.timings.validation_ms);
+    pipeline_ms.push_back(r.timings.PipelineMs());
+    if (print_) {
+      size_t walls = 0;
+      for (const auto& c : r.components) walls += c.label == semantics::SemanticClass::kWall;
+      const eval::Counts& w = by_class[0];
+      const eval::Counts& f = by_class[1];
+      std::printf("%5zu %6zu %5zu %5zu %6zu %8zu | %3ld / %-2ld %3ld / %-3ld %3ld | %7.2f\n",
+                  r.frame_index, r.planes.size(), r.semantic_planes.size(), walls,
+                  r.components.size() - walls, r.rejected.size(), w.tp, w.tp + w.fn, f.tp,
+                  f.tp + f.fn, row.fp, r.timings.PipelineMs());
+    }
   }
+
+  std::map<std::string, eval::Counts> per_class;  ///< "wall", "floor": summed counts.
+  std::map<std::string, size_t> reasons;          ///< Rejection reason -> planes.
+  size_t planes = 0, kept = 0, rejected = 0;
+  std::vector<double> detect_ms, segment_ms, semantic_ms, fusion_ms, validation_ms, pipeline_ms;
+
+ private:
+  std::string gt_dir_;
+  const synth::GroundTruthScene& scene_;
+  eval::FrameEvalConfig cfg_;
+  bool print_;
+  std::vector<int> to_comp_;
 };
+
+void PrintPrf(const char* name, const eval::Counts& c) {
+  std::printf("  %-7s P %.3f  R %.3f  F1 %.3f   (TP %ld, FN %ld, FP %ld, visible %ld)\n", name,
+              c.Precision(), c.Recall(), c.F1(), c.tp, c.fn, c.fp, c.tp + c.fn);
+}
 
 void RunDemo(const DemoOptions& o) {
   // Frame buffers are allocated and freed at frame rate: keep them on the heap instead of
@@ -73,7 +145,8 @@ void RunDemo(const DemoOptions& o) {
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
   const auto t0 = Clock::now();
-  // 1. Render the sequence.
+  if (o.frames < 1) throw std::runtime_error("--frames must be >= 1");
+  // 1. Render the sequence (with label_pred/ and confidence/: the simulated segmenter).
   std::string dir = o.out_dir;
   const bool temporary = dir.empty();
   if (temporary) {
@@ -85,6 +158,8 @@ void RunDemo(const DemoOptions& o) {
   cfg.seed = o.seed;
   cfg.trajectory.frames = o.frames;
   cfg.trajectory.rate_hz = o.rate_hz;
+  cfg.seg_noise = FromString<synth::SegNoiseLevel>(o.seg_noise);
+  cfg.write_seg = true;
   // Remove a temporary folder however the demo ends.
   struct Cleanup {
     std::string dir;
@@ -95,9 +170,11 @@ void RunDemo(const DemoOptions& o) {
       fs::remove_all(dir, ec);
     }
   } cleanup{dir, temporary && !o.keep};
-  std::printf("strux demo: rendering %d frames at %.0f Hz of the '%s' preset (seed %llu) into %s\n",
-              o.frames, o.rate_hz, o.preset.c_str(), static_cast<unsigned long long>(o.seed),
-              dir.c_str());
+  std::printf(
+      "strux demo: rendering %d frames at %.0f Hz of the '%s' preset (seed %llu, seg-noise %s) "
+      "into %s\n",
+      o.frames, o.rate_hz, o.preset.c_str(), static_cast<unsigned long long>(o.seed),
+      o.seg_noise.c_str(), dir.c_str());
   const auto summary = synth::WriteSynthSequence(synth::MakePreset(o.preset, o.seed), cfg, dir);
   std::printf(
       "  %zu surfaces, %zu building components, %zu rooms; render %.2f ms/frame "
@@ -105,58 +182,57 @@ void RunDemo(const DemoOptions& o) {
       summary.scene.surfaces.size(), summary.scene.components.size(), summary.scene.rooms.size(),
       summary.median_render_ms, summary.total_s);
 
-  // 2. Read it back as any TUM sequence and detect planes.
-  const auto dataset = io::OpenDataset("tum:" + dir);
+  // 2. Read it back as any TUM sequence and run `strux detect --segmenter labels` on it.
+  io::DatasetOptions dopt;
+  dopt.load_color = false;  // the estimator and the labels segmenter need depth only
+  const auto dataset = io::OpenDataset("tum:" + dir, dopt);
   const synth::GroundTruthScene gt = synth::LoadGroundTruthScene(dir + "/scene.json");
-  detection::PlaneDetectorConfig det_cfg;
-  det_cfg.method = FromString<detection::Method>(o.method);
-  detection::PlaneDetector detector(det_cfg);
-  synth::PlaneMatchConfig match_cfg;  // 10 deg, 10 cm, >= 1000 px, walls and floors
-  std::printf("  %s; detector: %s\n\n", dataset->Describe().c_str(), o.method.c_str());
-  if (o.per_frame) {
-    std::printf("%5s %7s %6s %11s %11s %8s\n", "frame", "planes", "depth", "walls", "floors",
-                "det ms");
-  }
-  Tally walls, floors;
-  std::vector<double> det_ms;
-  for (size_t i = 0; i < dataset->size(); ++i) {
-    const RgbdFrame f = dataset->Read(i);
-    const Eigen::Isometry3d T_world_camera =
-        f.T_world_camera ? *f.T_world_camera : summary.trajectory.T_world_camera[i];
-    const auto instance =
-        synth::ReadInstanceImage(synth::GroundTruthImagePath(dir, "instance", f.color_name));
-    const auto a = Clock::now();
-    const auto det = detector.Detect(f.depth, f.camera);
-    det_ms.push_back(Ms(a, Clock::now()));
-    const auto match =
-        synth::MatchPlanesToGroundTruth(gt, instance, T_world_camera, det.planes, match_cfg);
-    Tally fw, ff;
-    fw.Add(match, "wall");
-    ff.Add(match, "floor");
-    walls.visible += fw.visible;
-    walls.matched += fw.matched;
-    floors.visible += ff.visible;
-    floors.matched += ff.matched;
-    if (o.per_frame) {
-      size_t valid = 0;
-      for (uint16_t r : f.depth.raw.data) valid += DepthImage::IsValid(r);
-      std::printf("%5zu %7zu %5.0f%% %5d / %-3d %5d / %-3d %8.2f\n", i, det.planes.size(),
-                  100.0 * valid / std::max<size_t>(1, f.depth.raw.pixels()), fw.matched, fw.visible,
-                  ff.matched, ff.visible, det_ms.back());
-    }
-  }
+  pipeline::PipelineConfig pcfg = LoadPipelineConfig(o.config_path);
+  if (!o.method.empty()) pcfg.detector.method = FromString<detection::Method>(o.method);
+  SegmenterOptions seg;
+  seg.segmenter = "labels";
+  seg.labels_dir = dir + "/label_pred";
+  seg.confidence_dir = dir + "/confidence";
+  seg.sync = o.sync;
+  const std::string pred_dir = dir + "/pred";
   std::printf(
-      "\nvisible ground-truth components detected (normal within %.0f deg, offset within "
-      "%.0f cm, >= %d px):\n",
-      match_cfg.angle_tol_deg, 100 * match_cfg.offset_tol_m, match_cfg.min_pixels);
-  std::printf("  walls   %4d / %-4d %s\n", walls.matched, walls.visible, walls.Percent().c_str());
-  std::printf("  floors  %4d / %-4d %s\n", floors.matched, floors.visible,
-              floors.Percent().c_str());
-  Tally all{walls.visible + floors.visible, walls.matched + floors.matched};
-  std::printf("  total   %4d / %-4d %s\n", all.matched, all.visible, all.Percent().c_str());
-  std::printf("plane detection: median %.2f ms/frame; demo total %.2f s\n", Median(det_ms),
-              Ms(t0, Clock::now()) / 1000.0);
-  if (!cleanup.active) std::printf("sequence kept in %s\n", dir.c_str());
+      "  %s; strux detect --segmenter labels --labels label_pred --confidence confidence "
+      "(detector %s) -> %s\n\n",
+      dataset->Describe().c_str(), ToString(pcfg.detector.method).c_str(), pred_dir.c_str());
+  std::vector<size_t> all(dataset->size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+  eval::FrameEvalConfig ecfg;  // the defaults of `strux eval frames`
+  ScoringSink scoring(dir, gt, ecfg, o.per_frame);
+  const ComponentsRunSummary run =
+      RunComponentsDetect(*dataset, all, pcfg, seg, pred_dir, /*quiet=*/true, {&scoring});
+
+  // 3. Summary. The totals are recomputed from the written files by `strux eval frames`' code.
+  const eval::SequenceResult seq = eval::EvaluateSynthSequence(dir, pred_dir, ecfg);
+  std::printf(
+      "\nsummary: %zu frames; %zu geometric planes -> %zu components kept (%zu walls, %zu "
+      "floors), %zu rejected\n",
+      run.frames, scoring.planes, scoring.kept, run.walls, run.floors, scoring.rejected);
+  std::string reasons;
+  for (const auto& [k, n] : scoring.reasons)
+    reasons += (reasons.empty() ? "" : ", ") + k + " " + std::to_string(n);
+  std::printf("  rejected by reason: %s\n", reasons.empty() ? "none" : reasons.c_str());
+  std::printf(
+      "components vs ground truth (frame level, as strux eval frames: normal within %.0f deg, "
+      "offset within %.0f cm, coverage >= %.0f%%, >= %d px):\n",
+      ecfg.angle_tol_deg, 100 * ecfg.offset_tol_m, 100 * ecfg.min_coverage,
+      ecfg.min_visible_pixels);
+  PrintPrf("walls", scoring.per_class["wall"]);
+  PrintPrf("floors", scoring.per_class["floor"]);
+  PrintPrf("total", seq.counts);
+  std::printf(
+      "median ms/frame: detect %.2f, segmenter %.2f, semantic %.2f, fusion %.2f, validation "
+      "%.2f; pipeline %.2f (without segmenter)\n",
+      MedianOf(scoring.detect_ms), MedianOf(scoring.segment_ms), MedianOf(scoring.semantic_ms),
+      MedianOf(scoring.fusion_ms), MedianOf(scoring.validation_ms), MedianOf(scoring.pipeline_ms));
+  std::printf("demo total %.2f s\n", Ms(t0, Clock::now()) / 1000.0);
+  if (!cleanup.active) std::printf("sequence and strux detect output kept in %s\n", dir.c_str());
+  if (scoring.kept == 0)
+    throw std::runtime_error("strux demo: the pipeline found no wall or floor component");
 }
 
 }  // namespace
@@ -164,18 +240,28 @@ void RunDemo(const DemoOptions& o) {
 void RegisterDemo(CLI::App& app) {
   auto opts = std::make_shared<DemoOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "demo", "Render a synthetic apartment, run strux on it and score it against ground truth");
-  cmd->add_option("--out", opts->out_dir, "Keep the rendered sequence in this folder");
+      "demo",
+      "Render a synthetic apartment, run the whole pipeline on it (strux detect --segmenter "
+      "labels) and score it against ground truth");
+  cmd->add_option("--out", opts->out_dir,
+                  "Keep the rendered sequence (and the detect output in OUT/pred) in this folder");
   cmd->add_option("--preset", opts->preset, "Scene preset")->capture_default_str();
   cmd->add_option("--seed", opts->seed, "Seed")->capture_default_str();
   cmd->add_option("--frames", opts->frames, "Number of frames")->capture_default_str();
   cmd->add_option("--rate-hz", opts->rate_hz,
                   "Frame rate of the rendered walk (5 Hz: 60 frames cover 12 s of walking)")
       ->capture_default_str();
-  cmd->add_option("--method", opts->method, "Plane detector: organized or ransac")
-      ->capture_default_str();
+  cmd->add_option("--seg-noise", opts->seg_noise,
+                  "Error level of the simulated segmentation: none, low, medium, high")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"none", "low", "medium", "high"}));
+  cmd->add_option("--method", opts->method,
+                  "Plane detector: organized or ransac (default: the config's)")
+      ->check(CLI::IsMember({"organized", "ransac"}));
+  cmd->add_option("--config", opts->config_path, "Pipeline YAML config, as strux detect --config");
   cmd->add_flag("--keep", opts->keep, "Keep the temporary sequence folder");
-  cmd->add_flag("!--no-per-frame", opts->per_frame, "Print only the totals");
+  cmd->add_flag("--sync", opts->sync, "Run the stages on one thread (same output)");
+  cmd->add_flag("!--no-per-frame", opts->per_frame, "Print only the summary");
   cmd->callback([opts] { RunDemo(*opts); });
 }
 

@@ -1,5 +1,6 @@
 /// strux detect: the geometric estimator (stage 1) on every selected frame of a dataset, written
-/// to DIR/planes.jsonl (one JSON object per frame).
+/// to DIR/planes.jsonl (one JSON object per frame); with --segmenter the whole pipeline, which
+/// adds DIR/components.jsonl and DIR/masks/ (apps/segmenter_options.hpp).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -86,17 +87,14 @@ Eigen::Vector4d ParseIntrinsics(const std::string& text) {
   return {v[0], v[1], v[2], v[3]};
 }
 
-/// The detector config: defaults, then the YAML file (its `detector:` section when it is a
-/// pipeline config, else the whole file), then --method.
-detection::PlaneDetectorConfig LoadDetectorConfig(const DetectOptions& o) {
-  detection::PlaneDetectorConfig cfg;
-  if (!o.config_path.empty()) {
-    cfg = io::LoadConfigYaml<detection::PlaneDetectorConfig>(o.config_path, "detector");
-  }
+/// The effective pipeline config: defaults, then --config (a pipeline YAML, or a legacy
+/// detector-only file: LoadPipelineConfig), then --method.
+pipeline::PipelineConfig LoadConfig(const DetectOptions& o) {
+  pipeline::PipelineConfig cfg = LoadPipelineConfig(o.config_path);
   if (!o.method.empty()) {
-    cfg.method = FromString<detection::Method>(o.method);
+    cfg.detector.method = FromString<detection::Method>(o.method);
     try {
-      cfg.Validate();
+      cfg.detector.Validate();
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error("--method " + o.method + " with config " +
                                (o.config_path.empty() ? "defaults" : o.config_path) + ": " +
@@ -154,27 +152,25 @@ void RunDetect(const DetectOptions& o) {
   if (!o.intrinsics.empty()) dopt.intrinsics = ParseIntrinsics(o.intrinsics);
   if (o.depth_scale != 0.0) dopt.depth_scale = o.depth_scale;
   dopt.load_color = o.seg.segmenter == "onnx";  // the estimator (and labels) need depth only
-  const detection::PlaneDetectorConfig cfg = LoadDetectorConfig(o);
+  const pipeline::PipelineConfig pipeline_cfg = LoadConfig(o);
+  const detection::PlaneDetectorConfig& cfg = pipeline_cfg.detector;
   const auto dataset = io::OpenDataset(o.dataset, dopt);
   if (o.stride == 0) throw std::runtime_error("--stride must be >= 1");
   const auto [first, last] = ParseFrameRange(o.frames, dataset->size());
   std::vector<size_t> selected;
   for (size_t i = first; i < last; i += o.stride) selected.push_back(i);
   if (!o.seg.segmenter.empty()) {  // the whole pipeline: planes.jsonl + components.jsonl
-    RunComponentsDetect(*dataset, selected, cfg, o.config_path, o.seg, o.out_dir, o.quiet);
+    RunComponentsDetect(*dataset, selected, pipeline_cfg, o.seg, o.out_dir, o.quiet);
     return;
   }
 
   detection::PlaneDetector detector(cfg);
   io::JsonlWriter writer(o.out_dir, "planes.jsonl");
-  {
-    // The effective configuration, loadable again with --config.
-    const std::string path = o.out_dir + "/detect_config.yaml";
-    std::ofstream cfg_out(path);
-    cfg_out << "# strux detect --dataset " << o.dataset << "\n"
-            << io::ConfigToYaml(cfg, "detector");
-    if (!cfg_out) throw io::InputError(path, "cannot write");
-  }
+  // The effective configuration, loadable again with --config; under its final name only when
+  // the run succeeds (as planes.jsonl).
+  PendingTextFile config_file(
+      o.out_dir + "/detect_config.yaml",
+      "# strux detect --dataset " + o.dataset + "\n" + io::ConfigToYaml(cfg, "detector"));
 
   Progress progress(!o.quiet && ::isatty(::fileno(stderr)) == 1, selected.size());
   std::vector<double> times_ms;
@@ -235,6 +231,7 @@ void RunDetect(const DetectOptions& o) {
                              " not written");
   }
   const std::string out_path = writer.Commit();
+  config_file.Commit();
   if (!o.quiet) {
     std::printf(
         "strux detect: %zu frames processed, %zu skipped, median %.2f ms/frame (estimator), "
@@ -255,7 +252,8 @@ void RegisterDetect(CLI::App& app) {
       ->required();
   sub->add_option("--out", o->out_dir, "Output folder (created if needed)")->required();
   sub->add_option("--config", o->config_path,
-                  "YAML detector config (or a pipeline config with a 'detector:' section)");
+                  "YAML config: a pipeline config (sections detector:, semantic:, fusion:, "
+                  "validation:, keyframes:; keys = field names) or detector fields only");
   sub->add_option("--frames", o->frames, "Half-open frame range A:B (B optional), e.g. 100:200");
   sub->add_option("--stride", o->stride, "Process every K-th frame of the range")
       ->check(CLI::PositiveNumber);

@@ -2,20 +2,23 @@
 /// \file segmenter_options.hpp
 /// The segmentation options of `strux detect` (--segmenter onnx|labels|none, --model, --classes,
 /// --labels, --confidence, --instances, --gravity, --camera-height, --no-masks, --sync) and the
-/// run that writes components.jsonl (+ masks/) beside planes.jsonl. Header-only: included by
-/// apps/cmd_detect.cpp only.
+/// run that writes components.jsonl (+ masks/) beside planes.jsonl, and the --config loader.
+/// Header-only, apps-internal: shared by apps/cmd_detect.cpp and apps/cmd_demo.cpp (the demo runs
+/// exactly `strux detect --segmenter labels`).
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "backends/labels/class_map_yaml.hpp"
@@ -68,6 +71,78 @@ inline void AddSegmenterOptions(CLI::App* sub, SegmenterOptions& o) {
   sub->add_flag("--no-masks", o.no_masks, "Do not write DIR/masks/<frame>.png");
   sub->add_flag("--sync", o.sync, "Run the stages on one thread (same output, slower)");
 }
+
+/// Collects the field names of a config (VisitFields visitor).
+struct FieldNames {
+  std::vector<std::string> names;
+  template <class F>
+  void operator()(const char* name, F&) {
+    names.emplace_back(name);
+  }
+};
+
+/// The stage sections a pipeline YAML may have at its top level (PipelineConfig's fields).
+inline std::vector<std::string> PipelineSections() {
+  FieldNames names;
+  pipeline::PipelineConfig cfg;
+  pipeline::PipelineConfig::VisitFields(cfg, names);
+  return names.names;
+}
+
+/// Loads --config: a pipeline YAML (a map with any of the top-level sections detector:,
+/// semantic:, fusion:, validation:, keyframes:; keys = field names, see docs/cli.md) into the
+/// whole PipelineConfig, else a legacy file with only detector fields at the top level into
+/// PipelineConfig::detector. An empty path gives the defaults. Throws io::InputError naming the
+/// file, the key path and the problem (unknown key, bad value, failed validation).
+inline pipeline::PipelineConfig LoadPipelineConfig(const std::string& path) {
+  pipeline::PipelineConfig cfg;
+  if (path.empty()) return cfg;
+  const YAML::Node root = io::LoadYamlFile(path);
+  bool is_pipeline = false;
+  if (root.IsMap()) {
+    for (const auto& k : PipelineSections()) is_pipeline |= static_cast<bool>(root[k]);
+  }
+  if (is_pipeline) return io::ConfigFromYaml<pipeline::PipelineConfig>(root, path);
+  cfg.detector = io::ConfigFromYaml<detection::PlaneDetectorConfig>(root, path);
+  return cfg;
+}
+
+/// A small text output (the effective config) that appears under its final name only when the
+/// run succeeds, like planes.jsonl: the constructor removes a stale PATH and writes
+/// PATH.partial, Commit() renames it to PATH, an uncommitted file is removed on destruction.
+class PendingTextFile {
+ public:
+  /// Creates the folder of `path` if needed. Throws io::InputError when the write fails.
+  PendingTextFile(const std::string& path, const std::string& text)
+      : path_(path), partial_(path + ".partial") {
+    std::error_code ec;
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+    std::filesystem::remove(path_, ec);
+    std::ofstream f(partial_);
+    f << text;
+    if (!f) throw io::InputError(partial_, "cannot write");
+  }
+  ~PendingTextFile() {
+    if (committed_) return;
+    std::error_code ec;
+    std::filesystem::remove(partial_, ec);
+  }
+  PendingTextFile(const PendingTextFile&) = delete;
+  PendingTextFile& operator=(const PendingTextFile&) = delete;
+  /// Renames PATH.partial to PATH; returns PATH.
+  const std::string& Commit() {
+    std::error_code ec;
+    std::filesystem::rename(partial_, path_, ec);
+    if (ec) throw io::InputError(path_, "cannot rename " + partial_ + ": " + ec.message());
+    committed_ = true;
+    return path_;
+  }
+
+ private:
+  std::string path_, partial_;
+  bool committed_ = false;
+};
 
 /// Parses "x,y,z" into a non-zero vector; throws std::runtime_error naming the option.
 inline Eigen::Vector3d ParseGravity(const std::string& text) {
@@ -196,23 +271,27 @@ inline double MedianOf(std::vector<double> v) {
   return *mid;
 }
 
+/// What RunComponentsDetect did.
+struct ComponentsRunSummary {
+  size_t frames = 0;                ///< Keyframes processed.
+  size_t skipped = 0;               ///< Unreadable frames skipped.
+  size_t walls = 0, floors = 0;     ///< Components written.
+  double wall_s = 0.0;              ///< Wall-clock time of the run, seconds.
+  double median_pipeline_ms = 0.0;  ///< Median per frame, without the segmenter.
+  double median_segment_ms = 0.0;   ///< Median segmenter time per frame.
+  std::string planes_path, components_path, config_path;  ///< Files written.
+};
+
 /// Runs the whole pipeline over the selected frames (the runtime: geometry and semantics on two
 /// threads unless --sync) and writes DIR/planes.jsonl, DIR/components.jsonl, DIR/masks/ and
-/// DIR/pipeline_config.yaml.
-inline void RunComponentsDetect(const io::Dataset& dataset, const std::vector<size_t>& selected,
-                                const detection::PlaneDetectorConfig& detector_cfg,
-                                const std::string& config_path, const SegmenterOptions& o,
-                                const std::string& out_dir, bool quiet) {
-  pipeline::PipelineConfig cfg;
-  if (!config_path.empty()) {
-    // A pipeline config (any stage section at the top), else a detector-only file.
-    const YAML::Node root = io::LoadYamlFile(config_path);
-    bool is_pipeline = false;
-    for (const char* k : {"detector", "semantic", "fusion", "validation", "keyframes"})
-      is_pipeline |= root.IsMap() && static_cast<bool>(root[k]);
-    if (is_pipeline) cfg = io::ConfigFromYaml<pipeline::PipelineConfig>(root, config_path);
-  }
-  cfg.detector = detector_cfg;
+/// DIR/pipeline_config.yaml (all under their final names only on success). `cfg` is the
+/// effective config before the command-line overrides in `o` (--camera-height). `extra_sinks`
+/// also receive every result, in frame order (the demo scores them). Throws when no frame
+/// could be processed.
+inline ComponentsRunSummary RunComponentsDetect(
+    const io::Dataset& dataset, const std::vector<size_t>& selected, pipeline::PipelineConfig cfg,
+    const SegmenterOptions& o, const std::string& out_dir, bool quiet,
+    const std::vector<pipeline::ResultSink*>& extra_sinks = {}) {
   if (o.camera_height_m > 0) cfg.validation.camera_height_m = o.camera_height_m;
   cfg.Validate();
   SegmenterSetup seg = MakeSegmenter(o);
@@ -220,14 +299,14 @@ inline void RunComponentsDetect(const io::Dataset& dataset, const std::vector<si
       o.gravity.empty() ? dataset.GravityWorld() : std::optional(ParseGravity(o.gravity));
   pipeline::Pipeline pipe(cfg, seg.class_map, gravity);
   DetectSink sink(out_dir, !o.no_masks);  // creates out_dir
-  {
-    const std::string path = out_dir + "/pipeline_config.yaml";
-    std::ofstream f(path);
-    f << "# strux detect --segmenter " << o.segmenter << "\n" << io::ConfigToYaml(cfg);
-    if (!f) throw io::InputError(path, "cannot write");
-  }
+  // The effective configuration, loadable again with --config.
+  PendingTextFile config_file(out_dir + "/pipeline_config.yaml",
+                              "# strux detect --dataset " + dataset.Describe() + " --segmenter " +
+                                  o.segmenter + "\n" + io::ConfigToYaml(cfg));
   DatasetSource source(dataset, selected);
-  pipeline::Runtime runtime(pipe, seg.segmenter.get(), {&sink});
+  std::vector<pipeline::ResultSink*> sinks{&sink};
+  sinks.insert(sinks.end(), extra_sinks.begin(), extra_sinks.end());
+  pipeline::Runtime runtime(pipe, seg.segmenter.get(), sinks);
   const auto t0 = std::chrono::steady_clock::now();
   if (o.sync) {
     while (runtime.SpinOnce(source)) {
@@ -235,20 +314,27 @@ inline void RunComponentsDetect(const io::Dataset& dataset, const std::vector<si
   } else {
     runtime.Spin(source);
   }
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ComponentsRunSummary sum;
+  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (sink.pipeline_ms.empty())
     throw std::runtime_error("no frame of " + dataset.Describe() + " could be processed");
-  const auto [planes_path, comps_path] = sink.Commit();
+  std::tie(sum.planes_path, sum.components_path) = sink.Commit();
+  sum.config_path = config_file.Commit();
+  sum.frames = sink.pipeline_ms.size();
+  sum.skipped = source.skipped();
+  sum.walls = sink.walls;
+  sum.floors = sink.floors;
+  sum.median_pipeline_ms = MedianOf(sink.pipeline_ms);
+  sum.median_segment_ms = MedianOf(sink.segment_ms);
   if (!quiet) {
     std::printf(
         "strux detect: %zu frames (%zu skipped), %zu walls + %zu floors; median %.2f ms/frame "
         "pipeline without segmenter, %.2f ms segmenter; %.1f frames/s end-to-end -> %s, %s\n",
-        sink.pipeline_ms.size(), source.skipped(), sink.walls, sink.floors,
-        MedianOf(sink.pipeline_ms), MedianOf(sink.segment_ms),
-        wall_s > 0 ? sink.pipeline_ms.size() / wall_s : 0.0, planes_path.c_str(),
-        comps_path.c_str());
+        sum.frames, sum.skipped, sum.walls, sum.floors, sum.median_pipeline_ms,
+        sum.median_segment_ms, sum.wall_s > 0 ? sum.frames / sum.wall_s : 0.0,
+        sum.planes_path.c_str(), sum.components_path.c_str());
   }
+  return sum;
 }
 
 }  // namespace strux::apps

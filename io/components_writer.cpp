@@ -74,6 +74,13 @@ Image<uint16_t> ComponentMask(const pipeline::FrameResult& r) {
           for (int u = u0; u < std::min(u0 + s, r.width); ++u) mask.at(u, v) = value;
       }
     }
+    // Pixels that completion added (same stride grid).
+    for (const int32_t p : r.components[i].completed_pixels) {
+      if (p < 0 || static_cast<size_t>(p) >= mask.data.size()) continue;
+      const int u0 = p % r.width, v0 = p / r.width;
+      for (int v = v0; v < std::min(v0 + s, r.height); ++v)
+        for (int u = u0; u < std::min(u0 + s, r.width); ++u) mask.at(u, v) = value;
+    }
   }
   return mask;
 }

@@ -489,10 +489,9 @@ std::unique_ptr<Dataset> OpenTumLayout(const std::string& kind, const std::strin
   // intrinsics.txt (written by strux synth) beats the folder-name guess; --intrinsics beats
   // both (applied in Finish).
   const fs::path kpath = root / "intrinsics.txt";
-  const PinholeCamera cam =
-      fs::exists(kpath) ? ReadIntrinsicsTxt(kpath.string())
-      : kind == "icl"   ? PinholeCamera{481.2, -480.0, 319.5, 239.5, 640, 480}
-                        : TumCamera(dir);
+  const PinholeCamera cam = fs::exists(kpath) ? ReadIntrinsicsTxt(kpath.string())
+                            : kind == "icl"   ? PinholeCamera{481.2, -480.0, 319.5, 239.5, 640, 480}
+                                              : TumCamera(dir);
   return Finish(kind, dir, std::move(frames), cam, 5000.0, ColorSize::kMustMatch, gravity, options);
 }
 

@@ -1,3 +1,3 @@
 # strux::components: geometric-semantic fusion, dangling removal, structural validation.
-strux_add_library(NAME components SOURCES fusion.cpp structural_validation.cpp
+strux_add_library(NAME components SOURCES fusion.cpp structural_validation.cpp completion.cpp
                   PUBLIC_DEPS strux::semantics)

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -49,6 +50,10 @@ struct Component {
   Eigen::Vector3d centroid_cam = Eigen::Vector3d::Zero();  ///< Inlier centroid, metres.
   std::optional<Plane> plane_world;  ///< The plane in the world frame, when the pose is known.
   int inliers = 0;                   ///< Inlier pixels of the geometric plane.
+  std::vector<int32_t> completed_pixels;  ///< Pixels added by completion (completion.hpp):
+                                          ///< row-major indices on the detector's stride grid,
+                                          ///< not among any plane's inliers. Pixels of the
+                                          ///< component = inliers of plane_indices + these.
   double score = 0.0;                ///< Fusion score in [0, 1].
 };
 

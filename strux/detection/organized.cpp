@@ -146,6 +146,43 @@ struct Region {
   bool alive = true;
 };
 
+/// Weighted running sums relative to a reference point (the region's unweighted centroid, so
+/// that the covariance does not cancel catastrophically), for the final refit of section 6.
+struct WeightedSums {
+  double w = 0, x = 0, y = 0, z = 0, xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  int n = 0;  ///< Unweighted number of points.
+  void Add(double wi, double px, double py, double pz) {
+    w += wi;
+    x += wi * px;
+    y += wi * py;
+    z += wi * pz;
+    xx += wi * px * px;
+    xy += wi * px * py;
+    xz += wi * px * pz;
+    yy += wi * py * py;
+    yz += wi * py * pz;
+    zz += wi * pz * pz;
+    ++n;
+  }
+};
+
+/// Weighted least-squares plane of `ws` (points relative to `ref`), normal toward the camera.
+/// False for fewer than three points.
+bool FitWeighted(const WeightedSums& ws, const Eigen::Vector3d& ref, Plane* out) {
+  if (ws.n < 3 || !(ws.w > 0.0)) return false;
+  const double inv = 1.0 / ws.w;
+  const Eigen::Vector3d m(ws.x * inv, ws.y * inv, ws.z * inv);
+  Eigen::Matrix3d cov;
+  cov << ws.xx * inv, ws.xy * inv, ws.xz * inv, ws.xy * inv, ws.yy * inv, ws.yz * inv, ws.xz * inv,
+      ws.yz * inv, ws.zz * inv;
+  cov -= m * m.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(cov);
+  *out = Plane::FromPointNormal(m + ref, es.eigenvectors().col(0))
+             .OrientedToward(Eigen::Vector3d::Zero());
+  return true;
+}
+
 int FindRoot(std::vector<Region>& regions, int r) {
   while (regions[r].parent >= 0) {
     const int p = regions[r].parent;
@@ -718,12 +755,118 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
       }
     }
   }
+  // ---- 6b. Inverse-variance weighted refit with robust reweighting (IRLS). The depth noise
+  // grows as sigma(z)^2 with range, so an equally weighted fit lets the far points of a plane
+  // seen at a grazing angle tilt it; the maximum-likelihood plane under the noise model weights
+  // every point by 1 / sigma(z)^2. Each further pass drops the points beyond
+  // refit_sigma_factor * sigma(z) of the current fit (outliers the tolerant growth let in). ----
+  const size_t nout = pixels.size();
+  std::vector<Plane> refit(nout);
+  if (cfg.weighted_refit) {
+    std::vector<Eigen::Vector3d> ref(nout);
+    for (size_t r = 0; r < regions.size(); ++r) {
+      const int o = out_of_region[r];
+      if (o < 0) continue;
+      ref[o] = regions[r].stats.sum / regions[r].stats.count;
+      const auto fit = regions[r].stats.Fit();
+      refit[o] = fit ? fit->plane : Plane{};
+    }
+    std::vector<WeightedSums> ws(nout);
+    const float na = noise.a, nb = noise.b, nz0 = noise.z0;
+    for (int pass = 0; pass <= cfg.refit_irls_passes; ++pass) {
+      std::fill(ws.begin(), ws.end(), WeightedSums{});
+      // Current planes in coordinates relative to each region's reference point (float).
+      std::vector<Eigen::Vector4f> rel(nout);
+      for (size_t o = 0; o < nout; ++o) {
+        rel[o] << refit[o].normal.cast<float>(),
+            static_cast<float>(refit[o].SignedDistance(ref[o]));
+      }
+      // No cut in the first pass: the equally weighted start plane may be the tilted one.
+      const float cut = pass > 0 ? static_cast<float>(cfg.refit_sigma_factor) : 1e30f;
+      // Adds the valid sampled pixels [i0, i1) of one row (ray slope yf) to output plane o.
+      auto add_run = [&](int o, float yf, const float* zrow, int i0, int i1) {
+        const Eigen::Vector4f& P = rel[o];
+        const float rx = static_cast<float>(ref[o].x()), ry = static_cast<float>(ref[o].y()),
+                    rz = static_cast<float>(ref[o].z());
+        float w = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+        int n = 0;
+        for (int i = i0; i < i1; ++i) {
+          const float z = zrow[i];
+          const float x = s.x_of_col[i] * z - rx, y = yf * z - ry, dz = z - rz;
+          const float sigma = na + nb * (z - nz0) * (z - nz0);
+          const float dist = P[0] * x + P[1] * y + P[2] * dz + P[3];
+          const bool ok = z > 0.0f && std::abs(dist) <= cut * sigma;
+          const float wi = ok ? 1.0f / (sigma * sigma) : 0.0f;
+          n += ok ? 1 : 0;
+          w += wi;
+          sx += wi * x;
+          sy += wi * y;
+          sz += wi * dz;
+          sxx += wi * x * x;
+          sxy += wi * x * y;
+          sxz += wi * x * dz;
+          syy += wi * y * y;
+          syz += wi * y * dz;
+          szz += wi * dz * dz;
+        }
+        WeightedSums& a = ws[o];
+        a.w += w;
+        a.x += sx;
+        a.y += sy;
+        a.z += sz;
+        a.xx += sxx;
+        a.xy += sxy;
+        a.xz += sxz;
+        a.yy += syy;
+        a.yz += syz;
+        a.zz += szz;
+        a.n += n;
+      };
+      for (int j = 0; j < sh; ++j) {
+        const float yf = static_cast<float>((j * st - camera.cy) / camera.fy);
+        const float* zrow = s.z.data() + static_cast<size_t>(j) * sw;
+        const int32_t* lrow = s.pixel_region.data() + static_cast<size_t>(j) * sw;
+        const int gy = j / cs;
+        for (int gx = 0; gx < gw; ++gx) {
+          const int c = gy * gw + gx;
+          const int i0 = gx * cs, i1 = std::min(sw, i0 + cs);
+          if (s.label[c] >= 0) {
+            const int o = out_of_region[s.label[c]];
+            if (o >= 0) add_run(o, yf, zrow, i0, i1);
+          } else if (s.refined[c]) {
+            for (int i = i0; i < i1; ++i) {
+              if (lrow[i] < 0) continue;
+              const int o = out_of_region[lrow[i]];
+              if (o >= 0) add_run(o, yf, zrow, i, i + 1);
+            }
+          }
+        }
+      }
+      for (size_t o = 0; o < nout; ++o) {
+        Plane p;
+        if (FitWeighted(ws[o], ref[o], &p)) refit[o] = p;
+      }
+    }
+  }
   std::vector<DetectedPlane> planes;
   planes.reserve(pixels.size());
   for (size_t r = 0; r < regions.size(); ++r) {
-    if (out_of_region[r] < 0) continue;
-    auto dp = DetectedPlaneFromStats(regions[r].stats, std::move(pixels[out_of_region[r]]));
-    if (dp) planes.push_back(std::move(*dp));
+    const int o = out_of_region[r];
+    if (o < 0) continue;
+    auto dp = DetectedPlaneFromStats(regions[r].stats, std::move(pixels[o]));
+    if (!dp) continue;
+    if (cfg.weighted_refit) {
+      // Inliers, stats, centroid and extent stay those of all (unweighted) points; the plane is
+      // the weighted fit and the RMSE is measured against it.
+      const PlaneStats& st_r = regions[r].stats;
+      const Eigen::Vector3d mean = st_r.sum / st_r.count;
+      const Eigen::Matrix3d cov = st_r.sum_outer / st_r.count - mean * mean.transpose();
+      const Eigen::Vector3d& n = refit[o].normal;
+      const double off = refit[o].SignedDistance(mean);
+      dp->plane_cam = refit[o];
+      dp->rmse_m = std::sqrt(std::max(0.0, n.dot(cov * n) + off * off));
+    }
+    planes.push_back(std::move(*dp));
   }
   return planes;
 }

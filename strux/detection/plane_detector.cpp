@@ -57,6 +57,10 @@ void OrganizedConfig::Validate() const {
           "must be > 0");
   Require(Finite(complete_sigma_factor) && complete_sigma_factor > 0.0,
           "organized.complete_sigma_factor", "must be > 0");
+  Require(refit_irls_passes >= 0 && refit_irls_passes <= 10, "organized.refit_irls_passes",
+          "must be in [0, 10]");
+  Require(Finite(refit_sigma_factor) && refit_sigma_factor > 0.0, "organized.refit_sigma_factor",
+          "must be > 0");
   Require(min_region_cells >= 1, "organized.min_region_cells", "must be >= 1");
   Require(min_inliers >= 3, "organized.min_inliers", "must be >= 3");
 }

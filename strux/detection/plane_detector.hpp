@@ -100,6 +100,14 @@ struct OrganizedConfig {
   bool complete_planes = true;
   /// Plane completion: noise multiple of the pixel-to-plane tolerance.
   double complete_sigma_factor = 2.5;
+  /// Final refit: weight every point by 1 / sigma(z)^2 (maximum likelihood under the depth
+  /// noise model) instead of equally; inliers and stats stay unweighted.
+  bool weighted_refit = true;
+  /// Final refit: robust reweighting passes after the weighted fit (0 = none), each dropping
+  /// the points beyond refit_sigma_factor * sigma(z) of the previous fit.
+  int refit_irls_passes = 1;
+  /// Final refit: noise multiple of the robust reweighting's point-to-plane cut.
+  double refit_sigma_factor = 2.5;
   /// Regions with fewer planar cells than this are dropped before refinement.
   int min_region_cells = 3;
   /// A reported plane has at least this many inlier points (sampled pixels, so it scales with
@@ -128,6 +136,9 @@ struct OrganizedConfig {
     v("refine_sigma_factor", self.refine_sigma_factor);
     v("complete_planes", self.complete_planes);
     v("complete_sigma_factor", self.complete_sigma_factor);
+    v("weighted_refit", self.weighted_refit);
+    v("refit_irls_passes", self.refit_irls_passes);
+    v("refit_sigma_factor", self.refit_sigma_factor);
     v("min_region_cells", self.min_region_cells);
     v("min_inliers", self.min_inliers);
   }

@@ -119,6 +119,15 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
               return a.plane_index < b.plane_index;
             });
   r.rejected = std::move(rejected);
+  // Stage 4b: completion of the components with the labelled pixels on their planes (only with
+  // a segmentation: the `none` ablation has no labels to trust).
+  if (r.has_segmentation && config_.completion.enabled) {
+    auto completed = components::CompleteComponents(
+        r.planes, r.components, semantic.semantic.class_image, frame.depth, frame.camera,
+        r.inlier_stride_px, config_.completion);
+    for (size_t i = 0; i < r.components.size(); ++i)
+      r.components[i].completed_pixels = std::move(completed.pixels[i]);
+  }
   r.timings.validation_ms = MsSince(t0);
   return r;
 }

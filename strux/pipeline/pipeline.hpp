@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "strux/components/completion.hpp"
 #include "strux/components/component.hpp"
 #include "strux/components/fusion.hpp"
 #include "strux/components/structural_validation.hpp"
@@ -28,6 +29,7 @@ struct PipelineConfig {
   semantics::SemanticPlanesConfig semantic;  ///< Stage 2: semantic planes.
   components::FusionConfig fusion;           ///< Stage 3: geometric-semantic fusion.
   components::ValidationConfig validation;   ///< Stage 4: dangling removal + validation.
+  components::CompletionConfig completion;   ///< Stage 4b: labelled pixels join components.
   KeyframeConfig keyframes;                  ///< Which frames the runtime processes.
 
   void Validate() const {
@@ -35,6 +37,7 @@ struct PipelineConfig {
     semantic.Validate();
     fusion.Validate();
     validation.Validate();
+    completion.Validate();
     keyframes.Validate();
   }
   template <class Self, class V>
@@ -43,6 +46,7 @@ struct PipelineConfig {
     v("semantic", self.semantic);
     v("fusion", self.fusion);
     v("validation", self.validation);
+    v("completion", self.completion);
     v("keyframes", self.keyframes);
   }
 };

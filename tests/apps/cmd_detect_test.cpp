@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -9,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "io/dataset.hpp"
 #include "io/image_io.hpp"
 #include "io/trajectory.hpp"
 #include "tests/common/analytic_scene.hpp"
@@ -213,6 +215,111 @@ TEST_F(DetectCommand, EveryFrameBadFailsAndLeavesNoOutput) {
   EXPECT_NE(r.err.find("file not found"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out_ + "/planes.jsonl"));
   EXPECT_FALSE(fs::exists(out_ + "/planes.jsonl.partial"));
+  // Nor a config presented as the config of a complete run.
+  EXPECT_FALSE(fs::exists(out_ + "/detect_config.yaml"));
+  EXPECT_FALSE(fs::exists(out_ + "/detect_config.yaml.partial"));
+}
+
+TEST_F(DetectCommand, FailedRunRemovesAStaleConfigToo) {
+  ASSERT_EQ(RunStrux(tmp_, Base() + " --quiet").exit_code, 0);
+  ASSERT_TRUE(fs::exists(out_ + "/detect_config.yaml"));
+  fs::remove_all(seq_ + "/depth");
+  EXPECT_NE(RunStrux(tmp_, Base()).exit_code, 0);
+  EXPECT_FALSE(fs::exists(out_ + "/detect_config.yaml"));
+  EXPECT_NE(RunStrux(tmp_, Base() + " --segmenter none").exit_code, 0);
+  EXPECT_FALSE(fs::exists(out_ + "/pipeline_config.yaml"));
+  EXPECT_FALSE(fs::exists(out_ + "/pipeline_config.yaml.partial"));
+  EXPECT_FALSE(fs::exists(out_ + "/components.jsonl"));
+}
+
+TEST_F(DetectCommand, PipelineConfigSetsEveryStage) {
+  const std::string cfg = tmp_.str() + "/pipeline.yaml";
+  // No detector: section at all: still a pipeline config (it used to be read as detector fields).
+  WriteText(cfg,
+            "semantic:\n  ransac_iterations: 33\nvalidation:\n  min_inliers: 777\n"
+            "fusion: {}\n");
+  RunResult r = RunStrux(tmp_, Base() + " --quiet --segmenter none --config " + cfg);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string saved = Slurp(out_ + "/pipeline_config.yaml");
+  EXPECT_NE(saved.find("ransac_iterations: 33"), std::string::npos) << saved;
+  EXPECT_NE(saved.find("min_inliers: 777"), std::string::npos) << saved;
+  EXPECT_FALSE(fs::exists(out_ + "/pipeline_config.yaml.partial"));
+  // The saved config is accepted again, with and without --segmenter.
+  r = RunStrux(tmp_,
+               Base() + " --quiet --segmenter none --config " + out_ + "/pipeline_config.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(Slurp(out_ + "/pipeline_config.yaml").find("min_inliers: 777"), std::string::npos);
+  r = RunStrux(tmp_, Base() + " --quiet --config " + cfg);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Errors in any section name the file and the key path.
+  WriteText(cfg, "validation:\n  min_inlier: 5\n");
+  r = RunStrux(tmp_, Base() + " --segmenter none --config " + cfg);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find(cfg + ": key 'validation.min_inlier': unknown key"), std::string::npos)
+      << r.err;
+  // A legacy file with detector fields at the top level still works.
+  WriteText(cfg, "method: ransac\n");
+  r = RunStrux(tmp_, Base() + " --quiet --segmenter none --config " + cfg);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(Slurp(out_ + "/pipeline_config.yaml").find("method: ransac"), std::string::npos);
+}
+
+TEST(DemoCommand, RunsTheWholePipelineAndScoresIt) {
+  TempDir tmp{"apps"};
+  ASSERT_TRUE(fs::exists(std::string(STRUX_BINARY_DIR) + "/bin/strux"));
+  const std::string keep = tmp.str() + "/demo";
+  const RunResult r = RunStrux(tmp, "demo --frames 8 --out " + keep);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  // The summary: components kept vs rejected, per-class P/R/F1, per-stage times.
+  for (const char* s : {"summary: 8 frames", "rejected by reason", "walls ", "floors ", "total ",
+                        "median ms/frame: detect"}) {
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
+  }
+  // Sane numbers: the total line is "total P x R y F1 z".
+  const auto at = r.out.find("  total ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  double p = -1, rec = -1, f1 = -1;
+  ASSERT_EQ(std::sscanf(r.out.c_str() + at, " total P %lf R %lf F1 %lf", &p, &rec, &f1), 3)
+      << r.out.substr(at);
+  EXPECT_GT(rec, 0.5) << r.out;
+  EXPECT_GT(p, 0.5) << r.out;
+  EXPECT_LE(p, 1.0);
+  EXPECT_LE(rec, 1.0);
+  // It ran `strux detect --segmenter labels` on the rendered sequence: its output is there and
+  // `strux eval frames` on it agrees with the demo's total.
+  EXPECT_EQ(ReadJsonl(keep + "/pred/components.jsonl").size(), 8u);
+  const RunResult e = RunStrux(tmp, "eval frames --gt " + keep + " --pred " + keep + "/pred");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  char recall[16];
+  std::snprintf(recall, sizeof(recall), "%.3f", rec);
+  EXPECT_NE(e.out.find(recall), std::string::npos) << recall << "\n" << e.out;
+}
+
+TEST(SynthCommand, TumReaderTakesTheIntrinsicsItWrites) {
+  TempDir tmp{"apps"};
+  const std::string dir = tmp.str() + "/fr1_synth";  // the folder name alone would say fr1
+  const RunResult r = RunStrux(tmp,
+                               "synth --preset room --frames 2 --quiet --fx 301.5 --fy 302.25 "
+                               "--cx 150.5 --cy 118.75 --width 320 --height 240 --out " +
+                                   dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const PinholeCamera cam = io::OpenDataset("tum:" + dir)->Camera();
+  EXPECT_DOUBLE_EQ(cam.fx, 301.5);
+  EXPECT_DOUBLE_EQ(cam.fy, 302.25);
+  EXPECT_DOUBLE_EQ(cam.cx, 150.5);
+  EXPECT_DOUBLE_EQ(cam.cy, 118.75);
+  EXPECT_EQ(cam.width, 320);
+  EXPECT_EQ(cam.height, 240);
+}
+
+TEST(DemoCommand, FailsWhenThePipelineKeepsNothing) {
+  TempDir tmp{"apps"};
+  const std::string cfg = tmp.str() + "/strict.yaml";
+  WriteText(cfg, "validation:\n  min_inliers: 100000000\n");  // every plane is too small
+  const RunResult r = RunStrux(tmp, "demo --frames 2 --no-per-frame --config " + cfg);
+  EXPECT_NE(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.err.find("no wall or floor component"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("too_small"), std::string::npos) << r.out;
 }
 
 TEST_F(DetectCommand, BadDatasetFailsWithMessage) {

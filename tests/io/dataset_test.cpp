@@ -195,6 +195,45 @@ TEST(TumDataset, OptionsOverrideIntrinsicsAndDepthScale) {
   EXPECT_FALSE(f.color_name.empty());
 }
 
+TEST(TumDataset, IntrinsicsTxtBeatsFolderNameAndLosesToOverride) {
+  TempDir tmp;
+  // A Freiburg-1 folder name would guess fx = 517.3: intrinsics.txt (strux synth's format) wins.
+  const std::string dir = tmp.Sub("rgbd_dataset_freiburg1_desk");
+  strux::testing::WriteSimpleTum(dir, 1);
+  WriteText(dir + "/intrinsics.txt",
+            "# fx fy cx cy width height (pixels)\n300.500000 301.250000 31.000000 22.750000 "
+            "64 48\n");
+  const PinholeCamera cam = OpenDataset("tum:" + dir)->Camera();
+  EXPECT_DOUBLE_EQ(cam.fx, 300.5);
+  EXPECT_DOUBLE_EQ(cam.fy, 301.25);
+  EXPECT_DOUBLE_EQ(cam.cx, 31.0);
+  EXPECT_DOUBLE_EQ(cam.cy, 22.75);
+  EXPECT_EQ(OpenDataset("tum:" + dir)->Read(0).camera.fx, 300.5);
+  DatasetOptions opt;
+  opt.intrinsics = Eigen::Vector4d(60, 61, 31.5, 23.5);
+  EXPECT_DOUBLE_EQ(OpenDataset("tum:" + dir, opt)->Camera().fx, 60);
+  // Four numbers (no size) are accepted too; the size then comes from the depth images.
+  WriteText(dir + "/intrinsics.txt", "400 401 30 20\n");
+  const PinholeCamera four = OpenDataset("tum:" + dir)->Camera();
+  EXPECT_DOUBLE_EQ(four.fy, 401);
+  EXPECT_EQ(four.width, strux::testing::kW);
+}
+
+TEST(TumDataset, MalformedIntrinsicsTxtNamesTheFile) {
+  TempDir tmp;
+  const std::string dir = tmp.Sub("seq");
+  strux::testing::WriteSimpleTum(dir, 1);
+  for (const char* text : {"300 301 31\n", "300 abc 31 22\n", "0 300 31 22 64 48\n"}) {
+    WriteText(dir + "/intrinsics.txt", text);
+    try {
+      OpenDataset("tum:" + dir);
+      ADD_FAILURE() << "accepted intrinsics.txt '" << text << "'";
+    } catch (const BadDatasetError& e) {
+      EXPECT_NE(std::string(e.what()).find("intrinsics.txt"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(TumDataset, ReadsGravityAndDepthOnlySequences) {
   TempDir tmp;
   const std::string dir = tmp.Sub("seq");
