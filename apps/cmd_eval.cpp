@@ -31,6 +31,7 @@ struct EvalOptions {
   double offset_tol_m = 0.10;
   double min_coverage = 0.30;
   int min_pixels = 1000;
+  double min_fraction = 0.01;
 };
 
 #ifdef STRUX_HAS_EVAL
@@ -71,6 +72,7 @@ void RunEvalFrames(const EvalOptions& o) {
   cfg.offset_tol_m = o.offset_tol_m;
   cfg.min_coverage = o.min_coverage;
   cfg.min_visible_pixels = o.min_pixels;
+  cfg.min_visible_fraction = o.min_fraction;
   cfg.Validate();
   std::vector<eval::SequenceResult> results;
   for (const auto& [gt, pred] : Pairs(o)) {
@@ -105,6 +107,8 @@ void RegisterEval(CLI::App& app) {
                      "Min fraction of a component's visible pixels a TP covers");
   frames->add_option("--min-pixels", o->min_pixels,
                      "Components with fewer visible pixels are not evaluated");
+  frames->add_option("--min-fraction", o->min_fraction,
+                     "Components below this fraction of the image are not evaluated");
   frames->callback([o]() {
 #ifdef STRUX_HAS_EVAL
     RunEvalFrames(*o);

@@ -19,11 +19,19 @@ Counts EvaluateFrame(const std::vector<GtView>& gt, const Image<int>& gt_compone
   }
   // Pixel intersections (mask id, component id) in one pass.
   std::map<std::pair<int, int>, int> inter;
+  std::map<int, int> mask_pixels;
   for (size_t i = 0; i < detection_mask.data.size(); ++i) {
     const int m = detection_mask.data[i];
     const int c = gt_components.data[i];
+    if (m > 0) ++mask_pixels[m];
     if (m > 0 && c >= 0) ++inter[{m, c}];
   }
+  // Don't-care components: too small to be reasonably visible, or facets of curved walls.
+  const double image_pixels = static_cast<double>(detection_mask.data.size());
+  const double min_pixels = std::max(static_cast<double>(config.min_visible_pixels),
+                                     config.min_visible_fraction * image_pixels);
+  std::vector<int> dont_care(gt.size(), 0);
+  for (size_t g = 0; g < gt.size(); ++g) dont_care[g] = gt[g].curved || gt[g].pixels < min_pixels;
   struct Pair {
     size_t det, gt;
     double coverage;
@@ -49,7 +57,7 @@ Counts EvaluateFrame(const std::vector<GtView>& gt, const Image<int>& gt_compone
   std::vector<int> gt_taken(gt.size(), 0);
   std::vector<int> det_credit(detections.size(), 0), det_dontcare(detections.size(), 0);
   for (const Pair& p : pairs) {
-    if (gt[p.gt].pixels < config.min_visible_pixels) {
+    if (dont_care[p.gt]) {
       det_dontcare[p.det] = 1;
       continue;
     }
@@ -59,9 +67,22 @@ Counts EvaluateFrame(const std::vector<GtView>& gt, const Image<int>& gt_compone
   }
   Counts c;
   for (size_t g = 0; g < gt.size(); ++g) {
-    if (gt[g].pixels < config.min_visible_pixels) continue;
+    if (dont_care[g]) continue;
     ++c.visible;
     (gt_taken[g] ? c.tp : c.fn)++;
+  }
+  // Detections lying mostly on curved facets: no plane test applies there.
+  for (size_t d = 0; d < detections.size(); ++d) {
+    if (det_credit[d] || det_dontcare[d]) continue;
+    const auto mp = mask_pixels.find(detections[d].mask_id);
+    if (mp == mask_pixels.end()) continue;
+    long on_curved = 0;
+    for (size_t g = 0; g < gt.size(); ++g) {
+      if (!gt[g].curved) continue;
+      const auto it = inter.find({detections[d].mask_id, gt[g].component_id});
+      if (it != inter.end()) on_curved += it->second;
+    }
+    if (on_curved >= config.dont_care_mask_fraction * mp->second) det_dontcare[d] = 1;
   }
   for (size_t d = 0; d < detections.size(); ++d) {
     if (det_credit[d])

@@ -7,8 +7,15 @@
 /// are within angle_tol_deg, the camera-frame offsets within offset_tol_m, and the detection's
 /// mask covers at least min_coverage of the component's visible pixels. Each component is
 /// credited to at most one detection (highest coverage first); one detection may be credited
-/// with several coplanar components (the wall either side of a door). Components with fewer than
-/// min_visible_pixels pixels are "don't care": matching them is neither a TP nor an FP.
+/// with several coplanar components (the wall either side of a door).
+///
+/// "Don't care" components (as the ignore regions of detection benchmarks): components with
+/// fewer than max(min_visible_pixels, min_visible_fraction x image pixels) visible pixels, and
+/// facets of curved walls (scene.json "curved": a curved wall is not a planar component). They
+/// are not evaluated (no TP, no FN); a detection that is credited with no evaluated component
+/// is ignored (neither TP nor FP) when it matches a don't-care component by the rule above, or
+/// when at least dont_care_mask_fraction of its mask pixels lie on curved facets (the planar
+/// model does not apply there, so neither does the plane test).
 
 #include <stdexcept>
 #include <string>
@@ -21,15 +28,19 @@ namespace strux::eval {
 
 /// Matching tolerances.
 struct FrameEvalConfig {
-  double angle_tol_deg = 10.0;    ///< Max normal angle, degrees.
-  double offset_tol_m = 0.10;     ///< Max |d_det - d_gt| (camera frame), metres.
-  double min_coverage = 0.30;     ///< Min fraction of the component's visible pixels covered.
-  int min_visible_pixels = 1000;  ///< Smaller components are "don't care".
+  double angle_tol_deg = 10.0;         ///< Max normal angle, degrees.
+  double offset_tol_m = 0.10;          ///< Max |d_det - d_gt| (camera frame), metres.
+  double min_coverage = 0.30;          ///< Min fraction of the component's visible pixels covered.
+  int min_visible_pixels = 1000;       ///< Smaller components are "don't care".
+  double min_visible_fraction = 0.01;  ///< So are components below this fraction of the image.
+  double dont_care_mask_fraction = 0.5;  ///< A detection this much on curved facets is ignored.
 
   void Validate() const {
     if (!(angle_tol_deg > 0.0 && offset_tol_m > 0.0 && min_coverage >= 0.0 && min_coverage <= 1.0 &&
-          min_visible_pixels >= 0))
-      throw std::invalid_argument("FrameEvalConfig: tolerances must be > 0, coverage in [0, 1]");
+          min_visible_pixels >= 0 && min_visible_fraction >= 0.0 && min_visible_fraction <= 1.0 &&
+          dont_care_mask_fraction > 0.0 && dont_care_mask_fraction <= 1.0))
+      throw std::invalid_argument(
+          "FrameEvalConfig: tolerances must be > 0, coverage and fractions in [0, 1]");
   }
   template <class Self, class V>
   static void VisitFields(Self& self, V& v) {
@@ -37,6 +48,8 @@ struct FrameEvalConfig {
     v("offset_tol_m", self.offset_tol_m);
     v("min_coverage", self.min_coverage);
     v("min_visible_pixels", self.min_visible_pixels);
+    v("min_visible_fraction", self.min_visible_fraction);
+    v("dont_care_mask_fraction", self.dont_care_mask_fraction);
   }
 };
 
@@ -46,6 +59,7 @@ struct GtView {
   std::string label;      ///< "wall" | "floor".
   Plane plane_cam;        ///< Canonical camera-frame plane.
   int pixels = 0;         ///< Visible pixels.
+  bool curved = false;    ///< Facet of a curved wall: "don't care".
 };
 
 /// A detected component of the frame.
@@ -83,7 +97,8 @@ struct Counts {
 
 /// Matches one frame. `gt_components` holds the component id per pixel (-1 = none) and
 /// `detection_mask` the detection mask id per pixel (0 = none); both of the same size (else
-/// std::invalid_argument). `gt` lists every visible wall/floor component (any size).
+/// std::invalid_argument). `gt` lists every visible wall/floor component (any size, curved
+/// facets included).
 Counts EvaluateFrame(const std::vector<GtView>& gt, const Image<int>& gt_components,
                      const std::vector<DetectionView>& detections,
                      const Image<uint16_t>& detection_mask, const FrameEvalConfig& config);

@@ -79,7 +79,7 @@ SequenceResult EvaluateSynthSequence(const std::string& gt_dir, const std::strin
     std::vector<GtView> gt;
     for (const auto& vc :
          synth::VisibleComponents(scene, instance, *f.T_world_camera, 1, {"wall", "floor"})) {
-      gt.push_back({vc.component_id, vc.type, vc.plane_cam, vc.pixels});
+      gt.push_back({vc.component_id, vc.type, vc.plane_cam, vc.pixels, vc.curved});
     }
     Image<int> comp_img(instance.width, instance.height, 1, -1);
     for (size_t i = 0; i < instance.data.size(); ++i) {

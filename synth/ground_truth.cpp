@@ -100,6 +100,7 @@ std::vector<VisibleComponent> VisibleComponents(const GroundTruthScene& scene,
     vc.component_id = cid;
     vc.type = comp.type;
     vc.pixels = pixels;
+    vc.curved = comp.curved;
     vc.plane_cam = scene.planes[static_cast<size_t>(comp.plane_id)]
                        .Transformed(T_camera_world)
                        .OrientedToward(Eigen::Vector3d::Zero());

@@ -55,6 +55,8 @@ struct GtComponent {
   std::string type;              ///< "wall" | "floor" | "ceiling" | "window".
   int plane_id = -1;             ///< Infinite plane (index into GroundTruthScene::planes).
   std::vector<int> surface_ids;  ///< Surfaces that make up the component.
+  bool curved = false;  ///< A facet of a curved (arc) wall: the wall is not planar, so the facet
+                        ///< is no planar component of its own (evaluation: "don't care").
 };
 
 /// A room or corridor.
@@ -96,6 +98,7 @@ struct VisibleComponent {
   std::string type;      ///< Component type ("wall", "floor", "ceiling").
   int pixels = 0;        ///< Pixels of the component in the instance image.
   Plane plane_cam;       ///< Its infinite plane in the camera frame, canonical (d >= 0).
+  bool curved = false;   ///< GtComponent::curved.
 };
 
 /// Components with at least `min_pixels` pixels in `instance`, their planes moved into the

@@ -46,8 +46,10 @@ std::string GroundTruthSceneToJson(const GroundTruthScene& s) {
   }
   j["components"] = json::array();
   for (const auto& c : s.components) {
-    j["components"].push_back(
-        {{"id", c.id}, {"type", c.type}, {"plane_id", c.plane_id}, {"surface_ids", c.surface_ids}});
+    json jc = {
+        {"id", c.id}, {"type", c.type}, {"plane_id", c.plane_id}, {"surface_ids", c.surface_ids}};
+    if (c.curved) jc["curved"] = true;  // only arc facets carry the key
+    j["components"].push_back(std::move(jc));
   }
   j["rooms"] = json::array();
   for (const auto& r : s.rooms) {
@@ -97,6 +99,7 @@ GroundTruthScene GroundTruthSceneFromJson(const std::string& text, const std::st
       g.type = c.at("type").get<std::string>();
       g.plane_id = c.at("plane_id").get<int>();
       g.surface_ids = c.at("surface_ids").get<std::vector<int>>();
+      g.curved = c.value("curved", false);
       s.components.push_back(g);
     }
     for (const auto& r : j.at("rooms")) {

@@ -411,6 +411,8 @@ SceneModel BuildScene(const SceneDescription& desc) {
         }
         if (room < 0) continue;
         const int comp = b.NewComponent(glass ? "window" : "wall", b.PlaneId(plane));
+        // A facet of an arc approximates a curved wall: not a planar component of its own.
+        m.ground_truth.components[static_cast<size_t>(comp)].curved = w.spec->is_arc;
         m.ground_truth.rooms[static_cast<size_t>(room)].wall_ids.push_back(comp);
         for (const auto& r : piece) {
           // Rectangle corner with the smallest u: u runs along -t2 for side 0, +t2 for side 1.

@@ -5,24 +5,20 @@
 #include <string>
 
 namespace strux::components {
+namespace {
 
-CompletionResult CompleteComponents(const std::vector<DetectedPlane>& planes,
-                                    const std::vector<Component>& components,
-                                    const Image<uint8_t>& class_image, const DepthImage& depth,
-                                    const PinholeCamera& camera, int stride_px,
-                                    const CompletionConfig& config) {
-  CompletionResult out;
-  out.pixels.resize(components.size());
-  if (class_image.empty() || components.empty() || !config.enabled) return out;
+float Sigma(const CompletionConfig& c, float z) {
+  const float dz = z - static_cast<float>(c.noise_z0_m);
+  return static_cast<float>(c.noise_sigma0_m) +
+         static_cast<float>(c.noise_quadratic_per_m) * dz * dz;
+}
+
+/// Step 1: unclaimed labelled pixels within the noise band join the closest component.
+void CompleteInto(const std::vector<DetectedPlane>& planes,
+                  const std::vector<Component>& components, const Image<uint8_t>& class_image,
+                  const DepthImage& depth, const PinholeCamera& camera, int s,
+                  const CompletionConfig& config, CompletionResult& out) {
   const int W = depth.width(), H = depth.height();
-  if (class_image.width != W || class_image.height != H) {
-    throw std::invalid_argument("CompleteComponents: class image is " +
-                                std::to_string(class_image.width) + "x" +
-                                std::to_string(class_image.height) + ", depth " +
-                                std::to_string(W) + "x" + std::to_string(H));
-  }
-  if (stride_px < 1) throw std::invalid_argument("CompleteComponents: stride_px must be >= 1");
-  const int s = stride_px;
   const int gw = (W + s - 1) / s, gh = (H + s - 1) / s;
   // Pixels some geometric plane already claimed (any plane: a rejected cabinet front keeps its
   // pixels out of the wall behind it).
@@ -45,9 +41,6 @@ CompletionResult CompleteComponents(const std::vector<DetectedPlane>& planes,
     cand.push_back({c.plane_cam.normal.cast<float>(), static_cast<float>(c.plane_cam.d),
                     static_cast<uint8_t>(c.label)});
   }
-  const float s0 = static_cast<float>(config.noise_sigma0_m);
-  const float s2 = static_cast<float>(config.noise_quadratic_per_m);
-  const float z0 = static_cast<float>(config.noise_z0_m);
   const float k = static_cast<float>(config.sigma_factor);
   const float bmin = static_cast<float>(config.min_band_m);
   const float bmax = static_cast<float>(config.max_band_m);
@@ -69,8 +62,7 @@ CompletionResult CompleteComponents(const std::vector<DetectedPlane>& planes,
       const float z = depth.MetresAt(i);
       if (!(z > 0.0f && z <= zmax)) continue;
       const Eigen::Vector3f p((static_cast<float>(u) - cx) / fx * z, yf * z, z);
-      const float dz = z - z0;
-      const float band = std::clamp(k * (s0 + s2 * dz * dz), bmin, bmax);
+      const float band = std::clamp(k * Sigma(config, z), bmin, bmax);
       int best = -1;
       float best_r = 1.0f;  // residual / band
       for (size_t c = 0; c < cand.size(); ++c) {
@@ -84,6 +76,79 @@ CompletionResult CompleteComponents(const std::vector<DetectedPlane>& planes,
       if (best >= 0) out.pixels[static_cast<size_t>(best)].push_back(static_cast<int32_t>(i));
     }
   }
+}
+
+/// Step 2: the free-top test of each wall (see the header).
+void FreeTopTest(const std::vector<DetectedPlane>& planes, const std::vector<Component>& components,
+                 const DepthImage& depth, const PinholeCamera& camera,
+                 const Eigen::Vector3d& up_cam, const CompletionConfig& config,
+                 CompletionResult& out) {
+  // Image up is -y: test only when the camera roll keeps it near world up.
+  const double roll_deg = std::atan2(std::abs(up_cam.x()), -up_cam.y()) * 180.0 / M_PI;
+  if (!(roll_deg <= config.max_roll_deg)) return;
+  const int W = depth.width(), H = depth.height();
+  std::vector<int> top(static_cast<size_t>(W));
+  for (size_t ci = 0; ci < components.size(); ++ci) {
+    const Component& c = components[ci];
+    if (c.label != SemanticClass::kWall) continue;
+    // Topmost pixel of the component per image column.
+    std::fill(top.begin(), top.end(), H);
+    auto note = [&](int32_t px) {
+      if (px < 0 || px >= W * H) return;
+      const int u = px % W, v = px / W;
+      top[static_cast<size_t>(u)] = std::min(top[static_cast<size_t>(u)], v);
+    };
+    for (const int pi : c.plane_indices)
+      for (const int32_t px : planes[static_cast<size_t>(pi)].inlier_pixels) note(px);
+    for (const int32_t px : out.pixels[ci]) note(px);
+    const Eigen::Vector3d& n = c.plane_cam.normal;
+    int decided = 0, free = 0;
+    for (int u = 0; u < W; ++u) {
+      const int vt = top[static_cast<size_t>(u)];
+      if (vt >= H) continue;
+      const int v = vt - config.top_gap_px;
+      if (v < 0) continue;  // the wall leaves the image: nothing to say
+      const float z = depth.MetresAt(static_cast<size_t>(v) * W + u);
+      if (!(z > 0.0f)) continue;  // no measurement (glass, range)
+      // Depth of the plane continued upward along this pixel's ray.
+      const Eigen::Vector3d ray((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, 1.0);
+      const double nr = n.dot(ray);
+      ++decided;
+      if (nr >= -1e-6) {  // the continued plane is not in front along this ray: behind it
+        ++free;
+        continue;
+      }
+      const double z_plane = -c.plane_cam.d / nr;
+      if (z > z_plane + std::max(config.top_margin_m, 3.0 * Sigma(config, z))) ++free;
+    }
+    if (decided >= config.min_top_columns && free > config.max_free_top_fraction * decided)
+      out.free_top[ci] = 1;
+  }
+}
+
+}  // namespace
+
+CompletionResult CompleteComponents(const std::vector<DetectedPlane>& planes,
+                                    const std::vector<Component>& components,
+                                    const Image<uint8_t>& class_image, const DepthImage& depth,
+                                    const PinholeCamera& camera, int stride_px,
+                                    const Eigen::Vector3d& up_cam, const CompletionConfig& config) {
+  CompletionResult out;
+  out.pixels.resize(components.size());
+  out.free_top.assign(components.size(), 0);
+  if (components.empty()) return out;
+  if (stride_px < 1) throw std::invalid_argument("CompleteComponents: stride_px must be >= 1");
+  if (!class_image.empty() &&
+      (class_image.width != depth.width() || class_image.height != depth.height())) {
+    throw std::invalid_argument(
+        "CompleteComponents: class image is " + std::to_string(class_image.width) + "x" +
+        std::to_string(class_image.height) + ", depth " + std::to_string(depth.width()) + "x" +
+        std::to_string(depth.height()));
+  }
+  if (!class_image.empty() && config.enabled)
+    CompleteInto(planes, components, class_image, depth, camera, stride_px, config, out);
+  if (config.reject_free_top_walls)
+    FreeTopTest(planes, components, depth, camera, up_cam, config, out);
   return out;
 }
 

@@ -7,6 +7,12 @@
 /// labels with the component's class and whose back-projected point lies within
 /// sigma_factor * sigma(z) of the component's plane joins that component (the closest one in
 /// units of sigma(z) when several qualify). The plane itself is not changed.
+///
+/// Then the free-top test: a wall bounds the room up to the ceiling, so just above its top edge
+/// the image shows the ceiling (a concave junction: nearer than the wall plane continued
+/// upward) or the image border. A vertical surface whose top edge has something *behind* it
+/// (depth beyond the continued plane by more than top_margin_m) in most image columns stands
+/// in front of the room boundary: a cabinet front or a partition the segmentation called wall.
 
 #include <cstdint>
 #include <stdexcept>
@@ -29,6 +35,12 @@ struct CompletionConfig {
   double noise_quadratic_per_m = 0.0019;  ///< s2, 1/metres.
   double noise_z0_m = 0.4;                ///< z0, metres.
   double max_depth_m = 8.0;               ///< Farther pixels are not completed, metres.
+  bool reject_free_top_walls = true;      ///< Run the free-top test on walls.
+  int top_gap_px = 6;                     ///< Probe this many pixels above the top edge.
+  double top_margin_m = 0.15;             ///< "Behind": beyond the continued plane by this.
+  double max_free_top_fraction = 0.5;     ///< Reject when more of the decided columns are free.
+  int min_top_columns = 8;                ///< Columns that must be decided (else keep the wall).
+  double max_roll_deg = 30.0;             ///< Test only when image up is within this of world up.
 
   void Validate() const {
     if (!(sigma_factor > 0.0 && min_band_m > 0.0 && max_band_m >= min_band_m))
@@ -36,6 +48,12 @@ struct CompletionConfig {
           "CompletionConfig: need sigma_factor > 0 and 0 < min_band_m <= max_band_m");
     if (!(noise_sigma0_m > 0.0 && noise_quadratic_per_m >= 0.0 && max_depth_m > 0.0))
       throw std::invalid_argument("CompletionConfig: noise model and max_depth_m must be > 0");
+    if (!(top_gap_px >= 1 && top_margin_m > 0.0 && max_free_top_fraction > 0.0 &&
+          max_free_top_fraction <= 1.0 && min_top_columns >= 1 && max_roll_deg > 0.0 &&
+          max_roll_deg <= 90.0))
+      throw std::invalid_argument(
+          "CompletionConfig: free-top test needs gap >= 1 px, margin > 0, fraction in (0, 1], "
+          "min columns >= 1, roll in (0, 90] deg");
   }
   template <class Self, class V>
   static void VisitFields(Self& self, V& v) {
@@ -47,6 +65,12 @@ struct CompletionConfig {
     v("noise_quadratic_per_m", self.noise_quadratic_per_m);
     v("noise_z0_m", self.noise_z0_m);
     v("max_depth_m", self.max_depth_m);
+    v("reject_free_top_walls", self.reject_free_top_walls);
+    v("top_gap_px", self.top_gap_px);
+    v("top_margin_m", self.top_margin_m);
+    v("max_free_top_fraction", self.max_free_top_fraction);
+    v("min_top_columns", self.min_top_columns);
+    v("max_roll_deg", self.max_roll_deg);
   }
 };
 
@@ -55,18 +79,21 @@ struct CompletionResult {
   /// Per component (same order as the input): row-major pixel indices added to it, on the
   /// stride grid (u, v multiples of stride_px), disjoint from every geometric plane's inliers.
   std::vector<std::vector<int32_t>> pixels;
+  std::vector<uint8_t> free_top;  ///< Per component: 1 = a wall failing the free-top test.
 };
 
 /// Completes `components` (built on `planes`) with the pixels of `class_image` (SemanticClass per
 /// pixel, the size of `depth`, else std::invalid_argument) that carry the component's label,
 /// have a valid depth in (0, max_depth_m] and lie within the noise band of the component's
 /// camera-frame plane. Pixels are visited on the grid of step `stride_px` (>= 1) starting at
-/// (0, 0), the grid the detector's inliers lie on. An empty class image gives empty lists.
+/// (0, 0), the grid the detector's inliers lie on. An empty class image gives empty lists (no
+/// completion; the free-top test still runs). `up_cam` is the unit up vector in the camera frame
+/// (the free-top test needs image up close to it, see max_roll_deg).
 /// Preconditions: config validated by the caller; plane indices of the components are valid.
 CompletionResult CompleteComponents(const std::vector<DetectedPlane>& planes,
                                     const std::vector<Component>& components,
                                     const Image<uint8_t>& class_image, const DepthImage& depth,
                                     const PinholeCamera& camera, int stride_px,
-                                    const CompletionConfig& config);
+                                    const Eigen::Vector3d& up_cam, const CompletionConfig& config);
 
 }  // namespace strux::components

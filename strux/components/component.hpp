@@ -29,6 +29,8 @@ enum class RejectReason {
   kWallNotVertical,       ///< A wall whose normal is not horizontal within tolerance.
   kWallNotPerpendicular,  ///< A wall not perpendicular to this frame's floor.
   kTooSmall,              ///< Fewer inliers than the validation minimum.
+  kWallFreeTop,           ///< A "wall" whose top edge occludes something behind it (a cabinet
+                          ///< front, a partition): walls reach the ceiling (completion.hpp).
 };
 
 /// A geometric plane with a label, before structural validation.
@@ -48,13 +50,13 @@ struct Component {
   int semantic_index = -1;         ///< Matched semantic plane, or -1.
   Plane plane_cam;                 ///< Canonical camera-frame plane (d > 0).
   Eigen::Vector3d centroid_cam = Eigen::Vector3d::Zero();  ///< Inlier centroid, metres.
-  std::optional<Plane> plane_world;  ///< The plane in the world frame, when the pose is known.
-  int inliers = 0;                   ///< Inlier pixels of the geometric plane.
+  std::optional<Plane> plane_world;       ///< The plane in the world frame, when the pose is known.
+  int inliers = 0;                        ///< Inlier pixels of the geometric plane.
   std::vector<int32_t> completed_pixels;  ///< Pixels added by completion (completion.hpp):
                                           ///< row-major indices on the detector's stride grid,
                                           ///< not among any plane's inliers. Pixels of the
                                           ///< component = inliers of plane_indices + these.
-  double score = 0.0;                ///< Fusion score in [0, 1].
+  double score = 0.0;                     ///< Fusion score in [0, 1].
 };
 
 /// A plane that was dropped, with its reason.
@@ -71,7 +73,7 @@ namespace strux {
 template <>
 struct EnumNames<components::RejectReason> {
   using R = components::RejectReason;
-  static constexpr std::array<std::pair<R, const char*>, 9> kTable{
+  static constexpr std::array<std::pair<R, const char*>, 10> kTable{
       {{R::kNoSemanticMatch, "no_semantic_match"},
        {R::kNotBuildingClass, "not_building_class"},
        {R::kOblique, "oblique"},
@@ -80,6 +82,7 @@ struct EnumNames<components::RejectReason> {
        {R::kAboveFloor, "above_floor"},
        {R::kWallNotVertical, "wall_not_vertical"},
        {R::kWallNotPerpendicular, "wall_not_perpendicular"},
-       {R::kTooSmall, "too_small"}}};
+       {R::kTooSmall, "too_small"},
+       {R::kWallFreeTop, "wall_free_top"}}};
 };
 }  // namespace strux

@@ -8,7 +8,8 @@
 ///     then one regrowth pass with the merged planes,
 ///  5. pixel-level refinement of the non-planar cells bordering a plane, then completion of
 ///     every reported plane with the unclaimed pixels within its noise band,
-///  6. final least-squares refit of every region and row-major inlier gathering.
+///  6. row-major inlier gathering and final refit of every region, weighted by 1 / sigma(z)^2
+///     with robust reweighting (IRLS) passes.
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -772,56 +773,46 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
       refit[o] = fit ? fit->plane : Plane{};
     }
     std::vector<WeightedSums> ws(nout);
-    const float na = noise.a, nb = noise.b, nz0 = noise.z0;
     for (int pass = 0; pass <= cfg.refit_irls_passes; ++pass) {
       std::fill(ws.begin(), ws.end(), WeightedSums{});
-      // Current planes in coordinates relative to each region's reference point (float).
-      std::vector<Eigen::Vector4f> rel(nout);
-      for (size_t o = 0; o < nout; ++o) {
-        rel[o] << refit[o].normal.cast<float>(),
-            static_cast<float>(refit[o].SignedDistance(ref[o]));
-      }
       // No cut in the first pass: the equally weighted start plane may be the tilted one.
-      const float cut = pass > 0 ? static_cast<float>(cfg.refit_sigma_factor) : 1e30f;
-      // Adds the valid sampled pixels [i0, i1) of one row (ray slope yf) to output plane o.
-      auto add_run = [&](int o, float yf, const float* zrow, int i0, int i1) {
-        const Eigen::Vector4f& P = rel[o];
-        const float rx = static_cast<float>(ref[o].x()), ry = static_cast<float>(ref[o].y()),
-                    rz = static_cast<float>(ref[o].z());
-        float w = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
-        int n = 0;
-        for (int i = i0; i < i1; ++i) {
-          const float z = zrow[i];
-          const float x = s.x_of_col[i] * z - rx, y = yf * z - ry, dz = z - rz;
-          const float sigma = na + nb * (z - nz0) * (z - nz0);
-          const float dist = P[0] * x + P[1] * y + P[2] * dz + P[3];
-          const bool ok = z > 0.0f && std::abs(dist) <= cut * sigma;
-          const float wi = ok ? 1.0f / (sigma * sigma) : 0.0f;
-          n += ok ? 1 : 0;
-          w += wi;
-          sx += wi * x;
-          sy += wi * y;
-          sz += wi * dz;
-          sxx += wi * x * x;
-          sxy += wi * x * y;
-          sxz += wi * x * dz;
-          syy += wi * y * y;
-          syz += wi * y * dz;
-          szz += wi * dz * dz;
-        }
-        WeightedSums& a = ws[o];
-        a.w += w;
-        a.x += sx;
-        a.y += sy;
-        a.z += sz;
-        a.xx += sxx;
-        a.xy += sxy;
-        a.xz += sxz;
-        a.yy += syy;
-        a.yz += syz;
-        a.zz += szz;
-        a.n += n;
+      const double cut = pass > 0 ? cfg.refit_sigma_factor : 1e30;
+      // Adds one sampled pixel (camera-frame point) to output plane o.
+      auto add_pixel = [&](int o, double x, double y, double z) {
+        const double sigma = noise.Sigma(static_cast<float>(z));
+        if (std::abs(refit[o].SignedDistance(Eigen::Vector3d(x, y, z))) > cut * sigma) return;
+        ws[o].Add(1.0 / (sigma * sigma), x - ref[o].x(), y - ref[o].y(), z - ref[o].z());
       };
+      // Cells of a region (planar, so sigma(z) barely varies inside one): their points enter
+      // through the cell's mean and covariance with the weight at the cell's mean depth, and the
+      // robust cut applies to the cell's RMS distance to the plane (O(1) per cell).
+      for (int c = 0; c < ncells; ++c) {
+        if (s.label[c] < 0) continue;
+        const int o = out_of_region[s.label[c]];
+        if (o < 0) continue;
+        const float sigma = s.cell_sigma[c];
+        if (pass > 0) {
+          const WorkPlane P{refit[o].normal.cast<float>(), static_cast<float>(refit[o].d)};
+          if (cell_ms_dist(c, P) > static_cast<float>(cut * cut) * sigma * sigma) continue;
+        }
+        const double wi = static_cast<double>(s.sums[c].n) / (static_cast<double>(sigma) * sigma);
+        const float* m = &s.cell_mean[3 * static_cast<size_t>(c)];
+        const float* cv = &s.cell_cov[6 * static_cast<size_t>(c)];
+        const double mx = m[0] - ref[o].x(), my = m[1] - ref[o].y(), mz = m[2] - ref[o].z();
+        WeightedSums& a = ws[o];
+        a.w += wi;
+        a.x += wi * mx;
+        a.y += wi * my;
+        a.z += wi * mz;
+        a.xx += wi * (cv[0] + mx * mx);
+        a.xy += wi * (cv[1] + mx * my);
+        a.xz += wi * (cv[2] + mx * mz);
+        a.yy += wi * (cv[3] + my * my);
+        a.yz += wi * (cv[4] + my * mz);
+        a.zz += wi * (cv[5] + mz * mz);
+        a.n += static_cast<int>(s.sums[c].n);
+      }
+      // Refined and completed pixels, one by one.
       for (int j = 0; j < sh; ++j) {
         const float yf = static_cast<float>((j * st - camera.cy) / camera.fy);
         const float* zrow = s.z.data() + static_cast<size_t>(j) * sw;
@@ -829,16 +820,13 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
         const int gy = j / cs;
         for (int gx = 0; gx < gw; ++gx) {
           const int c = gy * gw + gx;
+          if (s.label[c] >= 0 || !s.refined[c]) continue;
           const int i0 = gx * cs, i1 = std::min(sw, i0 + cs);
-          if (s.label[c] >= 0) {
-            const int o = out_of_region[s.label[c]];
-            if (o >= 0) add_run(o, yf, zrow, i0, i1);
-          } else if (s.refined[c]) {
-            for (int i = i0; i < i1; ++i) {
-              if (lrow[i] < 0) continue;
-              const int o = out_of_region[lrow[i]];
-              if (o >= 0) add_run(o, yf, zrow, i, i + 1);
-            }
+          for (int i = i0; i < i1; ++i) {
+            if (lrow[i] < 0) continue;
+            const int o = out_of_region[lrow[i]];
+            const double z = zrow[i];
+            if (o >= 0) add_pixel(o, s.x_of_col[i] * z, yf * z, z);
           }
         }
       }

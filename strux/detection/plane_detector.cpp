@@ -80,6 +80,9 @@ void RansacConfig::Validate() const {
           "must be in [1, 8]");
   Require(Finite(connectivity_max_gap_m) && connectivity_max_gap_m > 0.0,
           "ransac.connectivity_max_gap_m", "must be > 0");
+  Require(Finite(noise_a_m) && noise_a_m > 0.0, "ransac.noise_a_m", "must be > 0");
+  Require(Finite(noise_b_per_m) && noise_b_per_m >= 0.0, "ransac.noise_b_per_m", "must be >= 0");
+  Require(Finite(noise_z0_m), "ransac.noise_z0_m", "must be finite");
 }
 
 void PlaneDetectorConfig::Validate() const {

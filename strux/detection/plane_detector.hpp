@@ -171,6 +171,16 @@ struct RansacConfig {
   double connectivity_max_gap_m = 0.10;
   /// Seed of the deterministic random generator (same seed and input -> same planes).
   int seed = 42;
+  /// Final fit of every reported plane weighted by 1 / sigma(z)^2 (maximum likelihood under the
+  /// depth noise model below) instead of equally; inliers and stats stay unweighted.
+  bool weighted_refit = true;
+  /// Constant term of the depth noise sigma(z) = noise_a_m + noise_b_per_m (z - noise_z0_m)^2,
+  /// metres (same Kinect model as OrganizedConfig).
+  double noise_a_m = 0.0012;
+  /// Quadratic term of sigma(z), 1/metres.
+  double noise_b_per_m = 0.0019;
+  /// Depth where sigma(z) is minimal, metres.
+  double noise_z0_m = 0.4;
 
   /// Throws std::invalid_argument for a value outside its meaningful range.
   void Validate() const;
@@ -188,6 +198,10 @@ struct RansacConfig {
     v("connectivity_radius", self.connectivity_radius);
     v("connectivity_max_gap_m", self.connectivity_max_gap_m);
     v("seed", self.seed);
+    v("weighted_refit", self.weighted_refit);
+    v("noise_a_m", self.noise_a_m);
+    v("noise_b_per_m", self.noise_b_per_m);
+    v("noise_z0_m", self.noise_z0_m);
   }
 };
 

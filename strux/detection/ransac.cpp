@@ -309,7 +309,30 @@ std::vector<DetectedPlane> DetectRansac(const DepthImage& depth, const PinholeCa
         ps.Add(Eigen::Vector3d(s.x[i], s.y[i], s.z[i]));
         pixels.push_back(s.pixel[i]);
       }
-      if (auto dp = DetectedPlaneFromStats(ps, std::move(pixels))) planes.push_back(std::move(*dp));
+      auto dp = DetectedPlaneFromStats(ps, std::move(pixels));
+      if (!dp) return;
+      if (cfg.weighted_refit) {
+        // Inverse-variance weighted refit (weight 1 / sigma(z)^2, relative to the centroid for
+        // precision): the far inliers' larger depth noise no longer tilts the plane. Inliers,
+        // stats, centroid and extent stay unweighted; the RMSE is measured against the new plane.
+        const Eigen::Vector3d ref = dp->centroid_cam;
+        PlaneStats ws;
+        for (const int32_t i : members) {
+          const double dz = s.z[i] - cfg.noise_z0_m;
+          const double sigma = cfg.noise_a_m + cfg.noise_b_per_m * dz * dz;
+          ws.Add(Eigen::Vector3d(s.x[i] - ref.x(), s.y[i] - ref.y(), s.z[i] - ref.z()),
+                 1.0 / (sigma * sigma));
+        }
+        if (const auto fit = ws.Fit()) {
+          const Plane plane = Plane::FromPointNormal(fit->centroid + ref, fit->plane.normal)
+                                  .OrientedToward(Eigen::Vector3d::Zero());
+          const Eigen::Matrix3d cov = ps.sum_outer / ps.count - ref * ref.transpose();
+          const double off = plane.SignedDistance(ref);
+          dp->plane_cam = plane;
+          dp->rmse_m = std::sqrt(std::max(0.0, plane.normal.dot(cov * plane.normal) + off * off));
+        }
+      }
+      planes.push_back(std::move(*dp));
     };
     if (!cfg.split_connected) {
       emit(s.inliers);

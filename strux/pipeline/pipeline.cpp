@@ -120,13 +120,31 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
             });
   r.rejected = std::move(rejected);
   // Stage 4b: completion of the components with the labelled pixels on their planes (only with
-  // a segmentation: the `none` ablation has no labels to trust).
-  if (r.has_segmentation && config_.completion.enabled) {
-    auto completed = components::CompleteComponents(
-        r.planes, r.components, semantic.semantic.class_image, frame.depth, frame.camera,
-        r.inlier_stride_px, config_.completion);
-    for (size_t i = 0; i < r.components.size(); ++i)
-      r.components[i].completed_pixels = std::move(completed.pixels[i]);
+  // a segmentation: the `none` ablation has no labels to trust), then the free-top test.
+  {
+    const Image<uint8_t> no_labels;
+    const auto& cls = r.has_segmentation ? semantic.semantic.class_image : no_labels;
+    auto completed =
+        components::CompleteComponents(r.planes, r.components, cls, frame.depth, frame.camera,
+                                       r.inlier_stride_px, r.up_cam, config_.completion);
+    std::vector<components::Component> kept;
+    for (size_t i = 0; i < r.components.size(); ++i) {
+      auto& c = r.components[i];
+      if (completed.free_top[i]) {
+        for (const int pi : c.plane_indices) {
+          r.rejected.push_back({pi, r.planes[static_cast<size_t>(pi)].plane_cam, c.label,
+                                components::RejectReason::kWallFreeTop});
+        }
+        continue;
+      }
+      c.completed_pixels = std::move(completed.pixels[i]);
+      kept.push_back(std::move(c));
+    }
+    r.components = std::move(kept);
+    std::sort(r.rejected.begin(), r.rejected.end(),
+              [](const components::RejectedPlane& a, const components::RejectedPlane& b) {
+                return a.plane_index < b.plane_index;
+              });
   }
   r.timings.validation_ms = MsSince(t0);
   return r;

@@ -29,7 +29,7 @@ struct PipelineConfig {
   semantics::SemanticPlanesConfig semantic;  ///< Stage 2: semantic planes.
   components::FusionConfig fusion;           ///< Stage 3: geometric-semantic fusion.
   components::ValidationConfig validation;   ///< Stage 4: dangling removal + validation.
-  components::CompletionConfig completion;   ///< Stage 4b: labelled pixels join components.
+  components::CompletionConfig completion;   ///< Stage 4b: completion + free-top test.
   KeyframeConfig keyframes;                  ///< Which frames the runtime processes.
 
   void Validate() const {

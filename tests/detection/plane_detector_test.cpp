@@ -293,6 +293,8 @@ TEST(PlaneDetectorConfig, ValidateRejectsBadValues) {
   expect_bad([](PlaneDetectorConfig& c) { c.organized.merge_angle_deg = 95.0; });
   expect_bad([](PlaneDetectorConfig& c) { c.organized.noise_a_m = 0.0; });
   expect_bad([](PlaneDetectorConfig& c) { c.organized.min_inliers = 2; });
+  expect_bad([](PlaneDetectorConfig& c) { c.organized.refit_irls_passes = -1; });
+  expect_bad([](PlaneDetectorConfig& c) { c.organized.refit_sigma_factor = 0.0; });
   expect_bad([](PlaneDetectorConfig& c) { c.ransac.distance_threshold_m = 0.0; });
   expect_bad([](PlaneDetectorConfig& c) { c.ransac.confidence = 1.0; });
   expect_bad([](PlaneDetectorConfig& c) { c.ransac.max_iterations = 0; });
@@ -300,6 +302,8 @@ TEST(PlaneDetectorConfig, ValidateRejectsBadValues) {
   expect_bad([](PlaneDetectorConfig& c) { c.ransac.score_sample_size = 5; });
   expect_bad([](PlaneDetectorConfig& c) { c.ransac.connectivity_radius = 0; });
   expect_bad([](PlaneDetectorConfig& c) { c.ransac.connectivity_max_gap_m = 0.0; });
+  expect_bad([](PlaneDetectorConfig& c) { c.ransac.noise_a_m = 0.0; });
+  expect_bad([](PlaneDetectorConfig& c) { c.ransac.noise_b_per_m = -1.0; });
   expect_bad([](PlaneDetectorConfig& c) { c.method = static_cast<Method>(7); });
   // The cell/stride coupling only matters for the organized method.
   PlaneDetectorConfig ransac_odd;
@@ -334,10 +338,45 @@ TEST(PlaneDetectorConfig, VisitFieldsCoversNestedConfigs) {
   auto has = [&](const std::string& n) {
     return std::find(v.names.begin(), v.names.end(), n) != v.names.end();
   };
-  for (const char* n : {"method", "preprocess", "organized", "ransac", "stride_px", "max_depth_m",
-                        "cell_size_px", "min_inliers", "distance_threshold_m", "seed"}) {
+  for (const char* n :
+       {"method", "preprocess", "organized", "ransac", "stride_px", "max_depth_m", "cell_size_px",
+        "min_inliers", "distance_threshold_m", "seed", "weighted_refit", "refit_irls_passes",
+        "refit_sigma_factor", "noise_b_per_m"}) {
     EXPECT_TRUE(has(n)) << n;
   }
+}
+
+// A floor seen at a grazing angle out to 6 m (noise sigma(z) grows ~20x over its range): the
+// inverse-variance weighted final refit (maximum likelihood under the Kinect noise the scene is
+// rendered with) gives a smaller total floor error over several noise draws than the equally
+// weighted fit, for both methods.
+TEST_P(AnalyticRoom, WeightedRefitReducesGrazingFloorError) {
+  const Scene scene = BoxRoom(9.0, 4.0, 2.6);
+  const PinholeCamera cam;
+  const Eigen::Isometry3d T = LookAt({0.4, 2.0, 0.9}, {8.0, 2.0, 0.2});
+  PlaneDetectorConfig weighted = ConfigFor(GetParam());
+  PlaneDetectorConfig plain = weighted;
+  plain.organized.weighted_refit = false;
+  plain.ransac.weighted_refit = false;
+  PlaneDetector det_w(weighted), det_p(plain);
+  const Plane truth = RectPlaneCam(scene, 0, T);
+  auto floor_error = [&](const PlaneDetectionResult& res) {
+    const int f = FindPlane(res, truth, 5.0, 0.10);
+    EXPECT_GE(f, 0);
+    if (f < 0) return 1.0;
+    // Angle (deg) and offset (cm) errors on a common scale.
+    const Plane& p = res.planes[f].plane_cam;
+    return p.AngleDeg(truth) + 100.0 * std::abs(p.d - truth.d);
+  };
+  double err_w = 0.0, err_p = 0.0;
+  for (uint32_t seed = 1; seed <= 6; ++seed) {
+    const auto frame = Render(scene, cam, T, /*noise=*/true, seed);
+    err_w += floor_error(det_w.Detect(frame.depth, cam));
+    err_p += floor_error(det_p.Detect(frame.depth, cam));
+  }
+  std::printf("grazing floor error (deg + cm, 6 draws): weighted %.3f, equal weights %.3f\n", err_w,
+              err_p);
+  EXPECT_LT(err_w, err_p);
 }
 
 // Copies detect like the original (scratch buffers are not shared).
@@ -353,13 +392,15 @@ TEST(PlaneDetector, CopiesAndMovesKeepWorking) {
   EXPECT_EQ(c.Detect(frame.depth, cam).planes.size(), ra.planes.size());
 }
 
-/// Floor-hit bounds on the 50 redkitchen frames. The target is 48/50, but the frames disagree
-/// with any single world floor by up to 3.5 cm / 2 deg (pose and depth-calibration error): even
-/// a least-squares fit to each frame's true floor pixels meets the 2 deg / 3 cm tolerance in
-/// only 48 frames. Both methods are deterministic; the bounds equal the measured figures
-/// (organized 47, RANSAC 43) minus a small margin for RANSAC's random draws.
-constexpr int kOrganizedMinFloorHits = 47;
-constexpr int kRansacMinFloorHits = 40;
+/// Floor-hit bounds on the 50 redkitchen frames. The frames disagree with any single world floor
+/// by up to 3.5 cm / 2 deg (pose and depth-calibration error): even a least-squares fit to each
+/// frame's true floor pixels meets the 2 deg / 3 cm tolerance in only 48 frames. Both methods
+/// are deterministic; the bounds equal the measured figures with the inverse-variance weighted
+/// final refit (organized 48, with one robust reweighting pass; RANSAC 45, was 47 / 43 with the
+/// equally weighted fit) minus a small margin for RANSAC's random draws. Organized still misses
+/// frames 195 and 196 (far floor at a grazing angle, 1.7 deg / -3.8 cm and 3.8 deg / 2.9 cm).
+constexpr int kOrganizedMinFloorHits = 48;
+constexpr int kRansacMinFloorHits = 42;
 
 /// Floor hits on the 50 real redkitchen frames (7-Scenes), see tests/common/redkitchen.hpp.
 int RedkitchenFloorHits(Method m, const std::vector<RgbdFrame>& frames, const Plane& floor) {
