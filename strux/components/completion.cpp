@@ -73,7 +73,9 @@ void CompleteInto(const std::vector<DetectedPlane>& planes,
           best = static_cast<int>(c);
         }
       }
-      if (best >= 0) out.pixels[static_cast<size_t>(best)].push_back(static_cast<int32_t>(i));
+      if (best < 0) continue;
+      out.pixels[static_cast<size_t>(best)].push_back(static_cast<int32_t>(i));
+      out.stats[static_cast<size_t>(best)].Add(p.cast<double>());
     }
   }
 }
@@ -102,10 +104,11 @@ void FreeTopTest(const std::vector<DetectedPlane>& planes, const std::vector<Com
       for (const int32_t px : planes[static_cast<size_t>(pi)].inlier_pixels) note(px);
     for (const int32_t px : out.pixels[ci]) note(px);
     const Eigen::Vector3d& n = c.plane_cam.normal;
-    int decided = 0, free = 0;
+    int decided = 0, free = 0, spanned = 0;
     for (int u = 0; u < W; ++u) {
       const int vt = top[static_cast<size_t>(u)];
       if (vt >= H) continue;
+      ++spanned;
       const int v = vt - config.top_gap_px;
       if (v < 0) continue;  // the wall leaves the image: nothing to say
       const float z = depth.MetresAt(static_cast<size_t>(v) * W + u);
@@ -121,7 +124,10 @@ void FreeTopTest(const std::vector<DetectedPlane>& planes, const std::vector<Com
       const double z_plane = -c.plane_cam.d / nr;
       if (z > z_plane + std::max(config.top_margin_m, 3.0 * Sigma(config, z))) ++free;
     }
-    if (decided >= config.min_top_columns && free > config.max_free_top_fraction * decided)
+    // Decide only when the top edge is in view over a fair share of the wall's width (a wall
+    // whose top leaves the image is judged by a few ragged columns otherwise).
+    if (decided >= config.min_top_columns && decided >= config.min_decided_fraction * spanned &&
+        free > config.max_free_top_fraction * decided)
       out.free_top[ci] = 1;
   }
 }
@@ -135,6 +141,7 @@ CompletionResult CompleteComponents(const std::vector<DetectedPlane>& planes,
                                     const Eigen::Vector3d& up_cam, const CompletionConfig& config) {
   CompletionResult out;
   out.pixels.resize(components.size());
+  out.stats.resize(components.size());
   out.free_top.assign(components.size(), 0);
   if (components.empty()) return out;
   if (stride_px < 1) throw std::invalid_argument("CompleteComponents: stride_px must be >= 1");

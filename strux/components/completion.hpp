@@ -6,7 +6,9 @@
 /// although their plane is right. A pixel that no geometric plane claimed, that the segmentation
 /// labels with the component's class and whose back-projected point lies within
 /// sigma_factor * sigma(z) of the component's plane joins that component (the closest one in
-/// units of sigma(z) when several qualify). The plane itself is not changed.
+/// units of sigma(z) when several qualify). The sums of the added points are returned so the
+/// caller can refit the plane over the whole visible extent (refit_planes): a far wall's plane
+/// from a few verified cells is biased by centimetres to decimetres.
 ///
 /// Then the free-top test: a wall bounds the room up to the ceiling, so just above its top edge
 /// the image shows the ceiling (a concave junction: nearer than the wall plane continued
@@ -35,11 +37,14 @@ struct CompletionConfig {
   double noise_quadratic_per_m = 0.0019;  ///< s2, 1/metres.
   double noise_z0_m = 0.4;                ///< z0, metres.
   double max_depth_m = 8.0;               ///< Farther pixels are not completed, metres.
+  bool refit_planes = true;               ///< Refit the plane over inliers + added pixels.
+  double max_refit_angle_deg = 10.0;      ///< Keep the old plane if the refit turns more.
   bool reject_free_top_walls = true;      ///< Run the free-top test on walls.
   int top_gap_px = 6;                     ///< Probe this many pixels above the top edge.
   double top_margin_m = 0.15;             ///< "Behind": beyond the continued plane by this.
   double max_free_top_fraction = 0.5;     ///< Reject when more of the decided columns are free.
   int min_top_columns = 8;                ///< Columns that must be decided (else keep the wall).
+  double min_decided_fraction = 0.3;      ///< ... and this share of the columns it spans.
   double max_roll_deg = 30.0;             ///< Test only when image up is within this of world up.
 
   void Validate() const {
@@ -48,9 +53,11 @@ struct CompletionConfig {
           "CompletionConfig: need sigma_factor > 0 and 0 < min_band_m <= max_band_m");
     if (!(noise_sigma0_m > 0.0 && noise_quadratic_per_m >= 0.0 && max_depth_m > 0.0))
       throw std::invalid_argument("CompletionConfig: noise model and max_depth_m must be > 0");
+    if (!(max_refit_angle_deg > 0.0 && max_refit_angle_deg < 90.0))
+      throw std::invalid_argument("CompletionConfig: max_refit_angle_deg must be in (0, 90)");
     if (!(top_gap_px >= 1 && top_margin_m > 0.0 && max_free_top_fraction > 0.0 &&
-          max_free_top_fraction <= 1.0 && min_top_columns >= 1 && max_roll_deg > 0.0 &&
-          max_roll_deg <= 90.0))
+          max_free_top_fraction <= 1.0 && min_top_columns >= 1 && min_decided_fraction >= 0.0 &&
+          min_decided_fraction <= 1.0 && max_roll_deg > 0.0 && max_roll_deg <= 90.0))
       throw std::invalid_argument(
           "CompletionConfig: free-top test needs gap >= 1 px, margin > 0, fraction in (0, 1], "
           "min columns >= 1, roll in (0, 90] deg");
@@ -65,11 +72,14 @@ struct CompletionConfig {
     v("noise_quadratic_per_m", self.noise_quadratic_per_m);
     v("noise_z0_m", self.noise_z0_m);
     v("max_depth_m", self.max_depth_m);
+    v("refit_planes", self.refit_planes);
+    v("max_refit_angle_deg", self.max_refit_angle_deg);
     v("reject_free_top_walls", self.reject_free_top_walls);
     v("top_gap_px", self.top_gap_px);
     v("top_margin_m", self.top_margin_m);
     v("max_free_top_fraction", self.max_free_top_fraction);
     v("min_top_columns", self.min_top_columns);
+    v("min_decided_fraction", self.min_decided_fraction);
     v("max_roll_deg", self.max_roll_deg);
   }
 };
@@ -79,6 +89,7 @@ struct CompletionResult {
   /// Per component (same order as the input): row-major pixel indices added to it, on the
   /// stride grid (u, v multiples of stride_px), disjoint from every geometric plane's inliers.
   std::vector<std::vector<int32_t>> pixels;
+  std::vector<PlaneStats> stats;  ///< Per component: sums of the added points (camera, m).
   std::vector<uint8_t> free_top;  ///< Per component: 1 = a wall failing the free-top test.
 };
 

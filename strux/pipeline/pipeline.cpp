@@ -138,6 +138,17 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
         continue;
       }
       c.completed_pixels = std::move(completed.pixels[i]);
+      // Refit over the whole visible extent: inliers of the plane(s) + the completed points.
+      if (config_.completion.refit_planes && completed.stats[i].count >= 3.0) {
+        PlaneStats all = completed.stats[i];
+        for (const int pi : c.plane_indices) all.Merge(r.planes[static_cast<size_t>(pi)].stats);
+        const auto fit = all.Fit();
+        if (fit && fit->plane.AngleDeg(c.plane_cam) <= config_.completion.max_refit_angle_deg) {
+          c.plane_cam = fit->plane;
+          c.centroid_cam = fit->centroid;
+          if (frame.T_world_camera) c.plane_world = c.plane_cam.Transformed(*frame.T_world_camera);
+        }
+      }
       kept.push_back(std::move(c));
     }
     r.components = std::move(kept);

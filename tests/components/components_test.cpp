@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "strux/components/completion.hpp"
 #include "strux/components/fusion.hpp"
 #include "strux/components/structural_validation.hpp"
 #include "strux/semantics/semantic_planes.hpp"
@@ -276,6 +277,122 @@ TEST(ValidationConfig, RejectsBadValues) {
   c.step_height_m = 0.0;
   EXPECT_THROW(c.Validate(), std::invalid_argument);
   EXPECT_THROW(StructuralValidator{c}, std::invalid_argument);
+}
+
+// ---- Completion and the free-top test (completion.hpp). ----
+
+struct KitchenParts {
+  LabelledFrame lf;
+  std::vector<DetectedPlane> planes;
+  int wall = -1, front = -1;  // planes of the x = 5 wall and of the cupboard front (x = 4.4)
+};
+
+KitchenParts RenderKitchenParts(const Eigen::Isometry3d& pose) {
+  KitchenParts k;
+  const auto cam = PinholeCamera{}.Scaled(320, 240);
+  k.lf = testing::RenderLabelled(testing::KitchenScene(), cam, pose);
+  k.planes = testing::PlanesFromRects(k.lf, 300);
+  for (size_t i = 0; i < k.planes.size(); ++i) {
+    const Plane w = k.planes[i].plane_cam.Transformed(pose);
+    if (w.normal.x() < -0.99 && std::abs(w.d - 5.0) < 0.05) k.wall = static_cast<int>(i);
+    if (w.normal.x() < -0.99 && std::abs(w.d - 4.4) < 0.05) k.front = static_cast<int>(i);
+  }
+  return k;
+}
+
+Component WallComponent(const std::vector<DetectedPlane>& planes, int index) {
+  Component c;
+  c.label = SemanticClass::kWall;
+  c.plane_index = index;
+  c.plane_indices = {index};
+  c.plane_cam = planes[static_cast<size_t>(index)].plane_cam;
+  c.inliers = static_cast<int>(planes[static_cast<size_t>(index)].inlier_pixels.size());
+  return c;
+}
+
+Image<uint8_t> ClassImage(const LabelledFrame& lf) {
+  Image<uint8_t> img(lf.labels.labels.width, lf.labels.labels.height, 1, 0);
+  const auto table = ClassMap::Preset("nyu40").Table();
+  for (size_t i = 0; i < img.data.size(); ++i)
+    img.data[i] = static_cast<uint8_t>(table[lf.labels.labels.data[i]]);
+  return img;
+}
+
+/// A wall whose detector kept only the left half of its pixels gets the right half back from
+/// the labels; no pixel of another surface (floor, cupboard) joins it.
+TEST(CompleteComponents, AddsLabelledPixelsOnThePlaneOnly) {
+  KitchenParts k = RenderKitchenParts(testing::KitchenPose());
+  ASSERT_GE(k.wall, 0);
+  const int W = k.lf.frame.depth.width();
+  const int wall_rect = testing::RectOf(k.lf, k.planes[static_cast<size_t>(k.wall)]);
+  auto& px = k.planes[static_cast<size_t>(k.wall)].inlier_pixels;
+  std::vector<int32_t> left, right;
+  for (const int32_t p : px) (p % W < W / 2 ? left : right).push_back(p);
+  ASSERT_GT(right.size(), 1000u);
+  px = left;
+  const std::vector<Component> comps = {WallComponent(k.planes, k.wall)};
+  CompletionConfig cfg;
+  cfg.Validate();
+  const CompletionResult r =
+      CompleteComponents(k.planes, comps, ClassImage(k.lf), k.lf.frame.depth, k.lf.frame.camera, 1,
+                         -Eigen::Vector3d::UnitY(), cfg);
+  ASSERT_EQ(r.pixels.size(), 1u);
+  size_t on_wall = 0;
+  for (const int32_t p : r.pixels[0]) {
+    EXPECT_GE(p % W, W / 2 - 1);
+    on_wall += k.lf.rect_index[static_cast<size_t>(p)] == wall_rect;
+  }
+  EXPECT_EQ(on_wall, r.pixels[0].size());  // nothing of another surface
+  // The sums of the added points refit to the wall's plane.
+  ASSERT_EQ(r.stats.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.stats[0].count, static_cast<double>(r.pixels[0].size()));
+  const auto refit = r.stats[0].Fit();
+  ASSERT_TRUE(refit.has_value());
+  EXPECT_LT(refit->plane.AngleDeg(comps[0].plane_cam), 1.0);
+  EXPECT_NEAR(refit->plane.d, comps[0].plane_cam.d, 0.02);
+  EXPECT_GT(r.pixels[0].size(), right.size() * 9 / 10);  // most of the missing half
+  // Without labels nothing is completed.
+  const CompletionResult none =
+      CompleteComponents(k.planes, comps, Image<uint8_t>(), k.lf.frame.depth, k.lf.frame.camera, 1,
+                         -Eigen::Vector3d::UnitY(), cfg);
+  EXPECT_TRUE(none.pixels[0].empty());
+}
+
+/// A cupboard front called "wall" has the wall behind it above its top edge: rejected. The real
+/// wall meets the ceiling (a concave junction) where its top is in view: kept.
+TEST(CompleteComponents, FreeTopRejectsCupboardFrontKeepsWall) {
+  for (const double target_z : {0.6, 2.2}) {
+    const Eigen::Isometry3d pose =
+        testing::LookAt(Eigen::Vector3d(0.8, 1.2, 1.5), Eigen::Vector3d(4.5, 0.9, target_z));
+    KitchenParts k = RenderKitchenParts(pose);
+    ASSERT_GE(k.wall, 0);
+    ASSERT_GE(k.front, 0);
+    const std::vector<Component> comps = {WallComponent(k.planes, k.wall),
+                                          WallComponent(k.planes, k.front)};
+    CompletionConfig cfg;
+    const Eigen::Vector3d up_cam = pose.linear().transpose() * Eigen::Vector3d::UnitZ();
+    const CompletionResult r = CompleteComponents(
+        k.planes, comps, Image<uint8_t>(), k.lf.frame.depth, k.lf.frame.camera, 1, up_cam, cfg);
+    EXPECT_EQ(r.free_top[0], 0) << "wall, target z " << target_z;
+    EXPECT_EQ(r.free_top[1], 1) << "cupboard front, target z " << target_z;
+    cfg.reject_free_top_walls = false;
+    const CompletionResult off = CompleteComponents(
+        k.planes, comps, Image<uint8_t>(), k.lf.frame.depth, k.lf.frame.camera, 1, up_cam, cfg);
+    EXPECT_EQ(off.free_top[1], 0);
+  }
+}
+
+TEST(CompletionConfig, ValidateRejectsBadValues) {
+  CompletionConfig c;
+  EXPECT_NO_THROW(c.Validate());
+  c.sigma_factor = 0.0;
+  EXPECT_THROW(c.Validate(), std::invalid_argument);
+  c = CompletionConfig{};
+  c.max_band_m = 0.001;  // below min_band_m
+  EXPECT_THROW(c.Validate(), std::invalid_argument);
+  c = CompletionConfig{};
+  c.max_free_top_fraction = 1.5;
+  EXPECT_THROW(c.Validate(), std::invalid_argument);
 }
 
 }  // namespace

@@ -80,5 +80,45 @@ TEST(EvaluateFrame, SizeMismatchThrows) {
                std::invalid_argument);
 }
 
+/// Curved facets are "don't care": not evaluated, and a detection lying mostly on them is
+/// ignored whatever its plane; one lying mostly elsewhere is still a false positive.
+TEST(EvaluateFrame, CurvedFacetsDontCare) {
+  Fixture f;
+  f.gt[0].curved = true;
+  f.Paint(0, 6, 1);  // 60 % on the curved facet, plane far off any facet
+  const std::vector<DetectionView> det = {{"wall", Plane{{1, 0, 0}, 1.0}, 1}};
+  Counts c = EvaluateFrame(f.gt, f.gt_img, det, f.mask, Cfg());
+  EXPECT_EQ(c.fp, 0);
+  EXPECT_EQ(c.ignored, 1);
+  EXPECT_EQ(c.visible, 1);  // only the floor is evaluated
+  EXPECT_EQ(c.fn, 1);
+  // Mostly on the (evaluated) floor with the wrong plane: a false positive.
+  Fixture g;
+  g.gt[0].curved = true;
+  g.Paint(8, 20, 1);
+  c = EvaluateFrame(g.gt, g.gt_img, det, g.mask, Cfg());
+  EXPECT_EQ(c.fp, 1);
+  EXPECT_EQ(c.ignored, 0);
+}
+
+/// min_visible_fraction makes components below that share of the image "don't care".
+TEST(EvaluateFrame, MinVisibleFraction) {
+  Fixture f;
+  f.Paint(0, 10, 1);
+  const std::vector<DetectionView> det = {{"wall", Plane{{0, 0, -1}, 3.0}, 1}};
+  FrameEvalConfig cfg = Cfg();
+  cfg.min_visible_fraction = 0.6;  // each component holds 50 % of the 200 pixels
+  Counts c = EvaluateFrame(f.gt, f.gt_img, det, f.mask, cfg);
+  EXPECT_EQ(c.visible, 0);
+  EXPECT_EQ(c.ignored, 1);
+  EXPECT_EQ(c.fp, 0);
+  cfg.min_visible_fraction = 0.4;
+  c = EvaluateFrame(f.gt, f.gt_img, det, f.mask, cfg);
+  EXPECT_EQ(c.visible, 2);
+  EXPECT_EQ(c.tp, 1);
+  cfg.min_visible_fraction = 1.5;
+  EXPECT_THROW(cfg.Validate(), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace strux::eval

@@ -100,6 +100,25 @@ TEST(SynthSceneJson, RoundTripAndErrors) {
             "/d/instance/1000.000000.png");
 }
 
+/// Arc facets are marked "curved" in scene.json (and read back); straight walls are not.
+TEST(SynthSceneJson, CurvedFacetsAreMarked) {
+  const SceneModel m = BuildScene(MakePreset("curved", 1));
+  const GroundTruthScene back =
+      GroundTruthSceneFromJson(GroundTruthSceneToJson(m.ground_truth), "scene.json");
+  int curved = 0, straight_walls = 0;
+  for (const auto& c : back.components) {
+    curved += c.curved;
+    straight_walls += c.type == "wall" && !c.curved;
+    if (c.curved) {
+      EXPECT_EQ(c.type, "wall");
+    }
+  }
+  EXPECT_EQ(curved, 24);  // the preset's arc has 24 segments, each one facet
+  EXPECT_GE(straight_walls, 4);
+  for (const auto& c : BuildScene(MakePreset("apartment", 1)).ground_truth.components)
+    EXPECT_FALSE(c.curved);
+}
+
 SynthConfig SmallSequence(uint64_t seed) {
   SynthConfig c;
   c.seed = seed;
