@@ -70,17 +70,7 @@ std::pair<size_t, size_t> ParseFrameRange(const std::string& text, size_t size) 
 }
 
 Eigen::Vector4d ParseIntrinsics(const std::string& text) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string tok;
-  while (std::getline(ss, tok, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(tok.c_str(), &end);
-    if (tok.empty() || end != tok.c_str() + tok.size() || !std::isfinite(x)) {
-      throw std::runtime_error("--intrinsics '" + text + "': '" + tok + "' is not a number");
-    }
-    v.push_back(x);
-  }
+  const std::vector<double> v = ParseNumberList("--intrinsics", text);
   if (v.size() != 4) {
     throw std::runtime_error("--intrinsics '" + text + "': expected fx,fy,cx,cy (4 numbers)");
   }

@@ -144,8 +144,9 @@ class PendingTextFile {
   bool committed_ = false;
 };
 
-/// Parses "x,y,z" into a non-zero vector; throws std::runtime_error naming the option.
-inline Eigen::Vector3d ParseGravity(const std::string& text) {
+/// Parses a comma-separated list of finite numbers given to `option` (e.g. "--gravity");
+/// throws std::runtime_error naming the option and the bad token.
+inline std::vector<double> ParseNumberList(const std::string& option, const std::string& text) {
   std::vector<double> v;
   std::stringstream ss(text);
   std::string tok;
@@ -153,9 +154,15 @@ inline Eigen::Vector3d ParseGravity(const std::string& text) {
     char* end = nullptr;
     const double x = std::strtod(tok.c_str(), &end);
     if (tok.empty() || end != tok.c_str() + tok.size() || !std::isfinite(x))
-      throw std::runtime_error("--gravity '" + text + "': '" + tok + "' is not a number");
+      throw std::runtime_error(option + " '" + text + "': '" + tok + "' is not a number");
     v.push_back(x);
   }
+  return v;
+}
+
+/// Parses "x,y,z" into a non-zero vector; throws std::runtime_error naming the option.
+inline Eigen::Vector3d ParseGravity(const std::string& text) {
+  const std::vector<double> v = ParseNumberList("--gravity", text);
   if (v.size() != 3) throw std::runtime_error("--gravity '" + text + "': expected x,y,z");
   const Eigen::Vector3d g(v[0], v[1], v[2]);
   if (g.norm() < 1e-9) throw std::runtime_error("--gravity '" + text + "': zero vector");
