@@ -390,6 +390,36 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
     const float off = n.x() * m[0] + n.y() * m[1] + n.z() * m[2] + p.d;
     return var + off * off;
   };
+  // Breadth-first growth of region R (label `rid`) from the cells in s.queue over the 4-neighbour
+  // cell graph (explicit queue, never recursion). A free planar neighbour joins when its normal
+  // (from `normals`) is within acos(cos_min) of R's plane and its points lie within the noise
+  // band of that plane. With `refit_while_growing`, R is refitted whenever it has grown by a
+  // quarter (amortized O(1) per merge).
+  auto grow = [&](Region& R, int rid, const std::vector<float>& normals, float cos_min,
+                  bool refit_while_growing) {
+    for (size_t qi = 0; qi < s.queue.size(); ++qi) {
+      const int c = s.queue[qi];
+      const int cx = c % gw, cy = c / gw;
+      const int nb[4] = {cx > 0 ? c - 1 : -1, cx + 1 < gw ? c + 1 : -1, cy > 0 ? c - gw : -1,
+                         cy + 1 < gh ? c + gw : -1};
+      for (const int q : nb) {
+        if (q < 0 || !s.planar[q] || s.label[q] >= 0) continue;
+        const float cosang = R.plane.n.x() * normals[3 * q] + R.plane.n.y() * normals[3 * q + 1] +
+                             R.plane.n.z() * normals[3 * q + 2];
+        if (cosang < cos_min) continue;
+        const float tol = merge_off + merge_k * s.cell_sigma[q];
+        if (cell_ms_dist(q, R.plane) > tol * tol) continue;
+        s.label[q] = rid;
+        R.cells.push_back(q);
+        R.stats.Merge(ToStats(s.sums[q]));
+        s.queue.push_back(q);
+        if (refit_while_growing && R.stats.count > 1.25 * R.count_at_fit) {
+          FitWork(R.stats, &R.plane);
+          R.count_at_fit = R.stats.count;
+        }
+      }
+    }
+  };
   for (const int32_t seed : s.order) {
     if (s.label[seed] >= 0 || s.seeded[seed]) continue;
     s.seeded[seed] = 1;
@@ -406,30 +436,7 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
     R.cells.push_back(seed);
     s.queue.clear();
     s.queue.push_back(seed);
-    for (size_t qi = 0; qi < s.queue.size(); ++qi) {
-      const int c = s.queue[qi];
-      const int cx = c % gw, cy = c / gw;
-      const int nb[4] = {cx > 0 ? c - 1 : -1, cx + 1 < gw ? c + 1 : -1, cy > 0 ? c - gw : -1,
-                         cy + 1 < gh ? c + gw : -1};
-      for (const int q : nb) {
-        if (q < 0 || !s.planar[q] || s.label[q] >= 0) continue;
-        const float cosang = R.plane.n.x() * s.smooth_normal[3 * q] +
-                             R.plane.n.y() * s.smooth_normal[3 * q + 1] +
-                             R.plane.n.z() * s.smooth_normal[3 * q + 2];
-        if (cosang < cos_merge) continue;
-        const float tol = merge_off + merge_k * s.cell_sigma[q];
-        if (cell_ms_dist(q, R.plane) > tol * tol) continue;
-        s.label[q] = rid;
-        R.cells.push_back(q);
-        R.stats.Merge(ToStats(s.sums[q]));
-        s.queue.push_back(q);
-        // Refit when the region has grown by a quarter (amortized O(1) per merge).
-        if (R.stats.count > 1.25 * R.count_at_fit) {
-          FitWork(R.stats, &R.plane);
-          R.count_at_fit = R.stats.count;
-        }
-      }
-    }
+    grow(R, rid, s.smooth_normal, cos_merge, /*refit_while_growing=*/true);
     if (static_cast<int>(R.cells.size()) < cfg.min_region_cells) {
       // Too small to be a region: release its cells (they may still join a later region or be
       // refined into a neighbour) but never seed from them again.
@@ -569,25 +576,7 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
       if (!R.alive) continue;
       s.queue.assign(R.cells.begin(), R.cells.end());
       const size_t before = R.cells.size();
-      for (size_t qi = 0; qi < s.queue.size(); ++qi) {
-        const int c = s.queue[qi];
-        const int cx = c % gw, cy = c / gw;
-        const int nb[4] = {cx > 0 ? c - 1 : -1, cx + 1 < gw ? c + 1 : -1, cy > 0 ? c - gw : -1,
-                           cy + 1 < gh ? c + gw : -1};
-        for (const int q : nb) {
-          if (q < 0 || !s.planar[q] || s.label[q] >= 0) continue;
-          const float cosang = R.plane.n.x() * s.cell_normal[3 * q] +
-                               R.plane.n.y() * s.cell_normal[3 * q + 1] +
-                               R.plane.n.z() * s.cell_normal[3 * q + 2];
-          if (cosang < cos_regrow) continue;
-          const float tol = merge_off + merge_k * s.cell_sigma[q];
-          if (cell_ms_dist(q, R.plane) > tol * tol) continue;
-          s.label[q] = r;
-          R.cells.push_back(q);
-          R.stats.Merge(ToStats(s.sums[q]));
-          s.queue.push_back(q);
-        }
-      }
+      grow(R, r, s.cell_normal, cos_regrow, /*refit_while_growing=*/false);
       if (R.cells.size() != before) FitWork(R.stats, &R.plane);
     }
   }
