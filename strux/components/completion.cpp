@@ -82,7 +82,7 @@ void CompleteInto(const std::vector<DetectedPlane>& planes,
 
 /// Step 2: the free-top test of each wall (see the header).
 void FreeTopTest(const std::vector<DetectedPlane>& planes, const std::vector<Component>& components,
-                 const DepthImage& depth, const PinholeCamera& camera,
+                 const DepthImage& depth, const PinholeCamera& camera, int stride_px,
                  const Eigen::Vector3d& up_cam, const CompletionConfig& config,
                  CompletionResult& out) {
   // Image up is -y: test only when the camera roll keeps it near world up.
@@ -90,6 +90,7 @@ void FreeTopTest(const std::vector<DetectedPlane>& planes, const std::vector<Com
   if (!(roll_deg <= config.max_roll_deg)) return;
   const int W = depth.width(), H = depth.height();
   std::vector<int> top(static_cast<size_t>(W));
+  const int k = 2 * stride_px;  // half-width of the edge slope check, pixels
   for (size_t ci = 0; ci < components.size(); ++ci) {
     const Component& c = components[ci];
     if (c.label != SemanticClass::kWall) continue;
@@ -103,32 +104,54 @@ void FreeTopTest(const std::vector<DetectedPlane>& planes, const std::vector<Com
     for (const int pi : c.plane_indices)
       for (const int32_t px : planes[static_cast<size_t>(pi)].inlier_pixels) note(px);
     for (const int32_t px : out.pixels[ci]) note(px);
-    const Eigen::Vector3d& n = c.plane_cam.normal;
     int decided = 0, free = 0, spanned = 0;
     for (int u = 0; u < W; ++u) {
       const int vt = top[static_cast<size_t>(u)];
       if (vt >= H) continue;
       ++spanned;
-      const int v = vt - config.top_gap_px;
-      if (v < 0) continue;  // the wall leaves the image: nothing to say
-      const float z = depth.MetresAt(static_cast<size_t>(v) * W + u);
-      if (!(z > 0.0f)) continue;  // no measurement (glass, range)
-      // Depth of the plane continued upward along this pixel's ray.
-      const Eigen::Vector3d ray((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, 1.0);
-      const double nr = n.dot(ray);
-      ++decided;
-      if (nr >= -1e-6) {  // the continued plane is not in front along this ray: behind it
-        ++free;
-        continue;
+      // Only columns where the top is an edge across the columns (the image of a horizontal
+      // edge, slope below ~56 deg): at a side edge, which vertical perspective or roll slants,
+      // the topmost pixel of a column has the side's neighbour (a door opening) above it.
+      if (u < k || u + k >= W) continue;
+      const int vl = top[static_cast<size_t>(u - k)], vr = top[static_cast<size_t>(u + k)];
+      if (vl >= H || vr >= H || std::abs(vr - vl) > 3 * k) continue;
+      // Walk up the column from the topmost inlier while the pixels still lie on the continued
+      // plane (the detector's inliers end raggedly below the true edge), through at most
+      // top_gap_px ambiguous pixels (mixed depths at the edge), to the first pixel clearly off
+      // the plane: behind it = free, nearer (the ceiling of a concave junction) = closed. A
+      // column that reaches the image top, or walks more than max_walk_px (then the top inlier
+      // is not near the surface's edge: a window sill, a split component), says nothing.
+      int ambiguous = 0;
+      for (int v = vt - 1; v >= 0 && v >= vt - config.max_walk_px; --v) {
+        const float z = depth.MetresAt(static_cast<size_t>(v) * W + u);
+        if (!(z > 0.0f)) {  // no measurement (glass, range, dropout)
+          if (++ambiguous > config.top_gap_px) break;
+          continue;
+        }
+        const Eigen::Vector3d p((u - camera.cx) / camera.fx * z, (v - camera.cy) / camera.fy * z,
+                                z);
+        const double band = std::max(config.min_band_m, 3.0 * Sigma(config, z));
+        // Signed distance of the measured point from the continued plane (the normal faces the
+        // camera: < 0 is behind it). Perpendicular, not along the ray: a wall seen at a grazing
+        // angle has large depth differences for points just off its plane.
+        const double r = -c.plane_cam.SignedDistance(p);
+        if (r > std::max(config.top_margin_m, band)) {
+          ++decided;
+          ++free;
+          break;
+        }
+        if (r < -band) {
+          ++decided;
+          break;
+        }
+        if (std::abs(r) > band && ++ambiguous > config.top_gap_px) break;
       }
-      const double z_plane = -c.plane_cam.d / nr;
-      if (z > z_plane + std::max(config.top_margin_m, 3.0 * Sigma(config, z))) ++free;
     }
     // Decide only when the top edge is in view over a fair share of the wall's width (a wall
     // whose top leaves the image is judged by a few ragged columns otherwise).
-    if (decided >= config.min_top_columns && decided >= config.min_decided_fraction * spanned &&
-        free > config.max_free_top_fraction * decided)
-      out.free_top[ci] = 1;
+    if (decided >= config.min_top_columns && decided >= config.min_decided_fraction * spanned)
+      out.top_edge[ci] =
+          free > config.max_free_top_fraction * decided ? TopEdge::kFree : TopEdge::kClosed;
   }
 }
 
@@ -142,7 +165,7 @@ CompletionResult CompleteComponents(const std::vector<DetectedPlane>& planes,
   CompletionResult out;
   out.pixels.resize(components.size());
   out.stats.resize(components.size());
-  out.free_top.assign(components.size(), 0);
+  out.top_edge.assign(components.size(), TopEdge::kUnknown);
   if (components.empty()) return out;
   if (stride_px < 1) throw std::invalid_argument("CompleteComponents: stride_px must be >= 1");
   if (!class_image.empty() &&
@@ -155,7 +178,7 @@ CompletionResult CompleteComponents(const std::vector<DetectedPlane>& planes,
   if (!class_image.empty() && config.enabled)
     CompleteInto(planes, components, class_image, depth, camera, stride_px, config, out);
   if (config.reject_free_top_walls)
-    FreeTopTest(planes, components, depth, camera, up_cam, config, out);
+    FreeTopTest(planes, components, depth, camera, stride_px, up_cam, config, out);
   return out;
 }
 

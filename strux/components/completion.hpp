@@ -10,14 +10,19 @@
 /// caller can refit the plane over the whole visible extent (refit_planes): a far wall's plane
 /// from a few verified cells is biased by centimetres to decimetres.
 ///
-/// Then the free-top test: a wall bounds the room up to the ceiling, so just above its top edge
-/// the image shows the ceiling (a concave junction: nearer than the wall plane continued
-/// upward) or the image border. A vertical surface whose top edge has something *behind* it
-/// (depth beyond the continued plane by more than top_margin_m) in most image columns stands
-/// in front of the room boundary: a cabinet front or a partition the segmentation called wall.
+/// Then the free-top test: a wall bounds the room up to the ceiling, so above its top edge the
+/// image shows the ceiling (a concave junction: nearer than the wall plane continued upward) or
+/// the image border. Each column is walked up from the component's topmost pixel, over pixels
+/// still on the continued plane, to the first pixel clearly off it. A vertical surface with
+/// something *behind* it there (beyond the continued plane by more than top_margin_m) in most
+/// decided columns stands in front of the room boundary: a cabinet front or a partition the
+/// segmentation called wall (TopEdge::kFree). Mostly nearer surfaces: kClosed. Too few decided
+/// columns (the top is out of view): kUnknown, left to the sequence memory (free_top_memory.hpp).
 
+#include <array>
 #include <cstdint>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "strux/components/component.hpp"
@@ -40,7 +45,8 @@ struct CompletionConfig {
   bool refit_planes = true;               ///< Refit the plane over inliers + added pixels.
   double max_refit_angle_deg = 10.0;      ///< Keep the old plane if the refit turns more.
   bool reject_free_top_walls = true;      ///< Run the free-top test on walls.
-  int top_gap_px = 6;                     ///< Probe this many pixels above the top edge.
+  int top_gap_px = 6;                     ///< Most ambiguous pixels crossed above the top edge.
+  int max_walk_px = 24;                   ///< Longest walk up from the topmost pixel, pixels.
   double top_margin_m = 0.15;             ///< "Behind": beyond the continued plane by this.
   double max_free_top_fraction = 0.5;     ///< Reject when more of the decided columns are free.
   int min_top_columns = 8;                ///< Columns that must be decided (else keep the wall).
@@ -55,11 +61,13 @@ struct CompletionConfig {
       throw std::invalid_argument("CompletionConfig: noise model and max_depth_m must be > 0");
     if (!(max_refit_angle_deg > 0.0 && max_refit_angle_deg < 90.0))
       throw std::invalid_argument("CompletionConfig: max_refit_angle_deg must be in (0, 90)");
-    if (!(top_gap_px >= 1 && top_margin_m > 0.0 && max_free_top_fraction > 0.0 &&
-          max_free_top_fraction <= 1.0 && min_top_columns >= 1 && min_decided_fraction >= 0.0 &&
-          min_decided_fraction <= 1.0 && max_roll_deg > 0.0 && max_roll_deg <= 90.0))
+    if (!(top_gap_px >= 1 && max_walk_px >= 1 && top_margin_m > 0.0 &&
+          max_free_top_fraction > 0.0 && max_free_top_fraction <= 1.0 && min_top_columns >= 1 &&
+          min_decided_fraction >= 0.0 && min_decided_fraction <= 1.0 && max_roll_deg > 0.0 &&
+          max_roll_deg <= 90.0))
       throw std::invalid_argument(
-          "CompletionConfig: free-top test needs gap >= 1 px, margin > 0, fraction in (0, 1], "
+          "CompletionConfig: free-top test needs gap and walk >= 1 px, margin > 0, fraction in (0, "
+          "1], "
           "min columns >= 1, roll in (0, 90] deg");
   }
   template <class Self, class V>
@@ -76,6 +84,7 @@ struct CompletionConfig {
     v("max_refit_angle_deg", self.max_refit_angle_deg);
     v("reject_free_top_walls", self.reject_free_top_walls);
     v("top_gap_px", self.top_gap_px);
+    v("max_walk_px", self.max_walk_px);
     v("top_margin_m", self.top_margin_m);
     v("max_free_top_fraction", self.max_free_top_fraction);
     v("min_top_columns", self.min_top_columns);
@@ -84,13 +93,20 @@ struct CompletionConfig {
   }
 };
 
+/// What the free-top test saw above a wall's top edge.
+enum class TopEdge {
+  kUnknown,  ///< Not decided: not a wall, the top edge out of view, or too few columns.
+  kClosed,   ///< Ceiling or nearer surfaces above the edge: consistent with a room wall.
+  kFree,     ///< Something behind the continued plane above the edge: not a room wall.
+};
+
 /// Output of CompleteComponents().
 struct CompletionResult {
   /// Per component (same order as the input): row-major pixel indices added to it, on the
   /// stride grid (u, v multiples of stride_px), disjoint from every geometric plane's inliers.
   std::vector<std::vector<int32_t>> pixels;
   std::vector<PlaneStats> stats;  ///< Per component: sums of the added points (camera, m).
-  std::vector<uint8_t> free_top;  ///< Per component: 1 = a wall failing the free-top test.
+  std::vector<TopEdge> top_edge;  ///< Per component: verdict of the free-top test.
 };
 
 /// Completes `components` (built on `planes`) with the pixels of `class_image` (SemanticClass per
@@ -108,3 +124,12 @@ CompletionResult CompleteComponents(const std::vector<DetectedPlane>& planes,
                                     const Eigen::Vector3d& up_cam, const CompletionConfig& config);
 
 }  // namespace strux::components
+
+namespace strux {
+template <>
+struct EnumNames<components::TopEdge> {
+  using T = components::TopEdge;
+  static constexpr std::array<std::pair<T, const char*>, 3> kTable{
+      {{T::kUnknown, "unknown"}, {T::kClosed, "closed"}, {T::kFree, "free"}}};
+};
+}  // namespace strux

@@ -31,6 +31,8 @@ enum class RejectReason {
   kTooSmall,              ///< Fewer inliers than the validation minimum.
   kWallFreeTop,           ///< A "wall" whose top edge occludes something behind it (a cabinet
                           ///< front, a partition): walls reach the ceiling (completion.hpp).
+  kWallFreeTopSeen,       ///< A "wall" whose top is out of view, on a surface seen with a free
+                          ///< top in earlier frames (free_top_memory.hpp).
 };
 
 /// A geometric plane with a label, before structural validation.
@@ -73,7 +75,7 @@ namespace strux {
 template <>
 struct EnumNames<components::RejectReason> {
   using R = components::RejectReason;
-  static constexpr std::array<std::pair<R, const char*>, 10> kTable{
+  static constexpr std::array<std::pair<R, const char*>, 11> kTable{
       {{R::kNoSemanticMatch, "no_semantic_match"},
        {R::kNotBuildingClass, "not_building_class"},
        {R::kOblique, "oblique"},
@@ -83,6 +85,7 @@ struct EnumNames<components::RejectReason> {
        {R::kWallNotVertical, "wall_not_vertical"},
        {R::kWallNotPerpendicular, "wall_not_perpendicular"},
        {R::kTooSmall, "too_small"},
-       {R::kWallFreeTop, "wall_free_top"}}};
+       {R::kWallFreeTop, "wall_free_top"},
+       {R::kWallFreeTopSeen, "wall_free_top_seen"}}};
 };
 }  // namespace strux

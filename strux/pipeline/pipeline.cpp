@@ -20,6 +20,7 @@ Pipeline::Pipeline(const PipelineConfig& config, semantics::ClassMap class_map,
       detector_(config.detector),
       semantic_(config.semantic, std::move(class_map)),
       validator_(config.validation),
+      free_top_memory_(config.free_top_memory),
       gravity_world_(std::move(gravity_world)) {
   config_.Validate();
   if (gravity_world_) {
@@ -127,14 +128,23 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
     auto completed =
         components::CompleteComponents(r.planes, r.components, cls, frame.depth, frame.camera,
                                        r.inlier_stride_px, r.up_cam, config_.completion);
+    // Stage 4c: with a pose, walls whose top is out of view inherit the free-top verdicts of
+    // earlier views of their world surface.
+    const std::vector<uint8_t> seen_free =
+        frame.T_world_camera
+            ? RememberFreeTops(frame, r.planes, r.components, completed,
+                               ctx.up_world
+                                   ? *ctx.up_world
+                                   : Eigen::Vector3d(frame.T_world_camera->linear() * r.up_cam))
+            : std::vector<uint8_t>(r.components.size(), 0);
     std::vector<components::Component> kept;
     for (size_t i = 0; i < r.components.size(); ++i) {
       auto& c = r.components[i];
-      if (completed.free_top[i]) {
-        for (const int pi : c.plane_indices) {
-          r.rejected.push_back({pi, r.planes[static_cast<size_t>(pi)].plane_cam, c.label,
-                                components::RejectReason::kWallFreeTop});
-        }
+      if (completed.top_edge[i] == components::TopEdge::kFree || seen_free[i]) {
+        const auto reason = seen_free[i] ? components::RejectReason::kWallFreeTopSeen
+                                         : components::RejectReason::kWallFreeTop;
+        for (const int pi : c.plane_indices)
+          r.rejected.push_back({pi, r.planes[static_cast<size_t>(pi)].plane_cam, c.label, reason});
         continue;
       }
       c.completed_pixels = std::move(completed.pixels[i]);
@@ -159,6 +169,34 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
   }
   r.timings.validation_ms = MsSince(t0);
   return r;
+}
+
+std::vector<uint8_t> Pipeline::RememberFreeTops(const RgbdFrame& frame,
+                                                const std::vector<DetectedPlane>& planes,
+                                                const std::vector<components::Component>& comps,
+                                                const components::CompletionResult& completed,
+                                                const Eigen::Vector3d& up_world) {
+  std::vector<uint8_t> seen_free(comps.size(), 0);
+  std::vector<components::WallView> views;
+  std::vector<size_t> view_component;
+  std::vector<int32_t> pixels;
+  for (size_t i = 0; i < comps.size(); ++i) {
+    const auto& c = comps[i];
+    if (c.label != components::SemanticClass::kWall) continue;
+    pixels = completed.pixels[i];
+    for (const int pi : c.plane_indices) {
+      const auto& in = planes[static_cast<size_t>(pi)].inlier_pixels;
+      pixels.insert(pixels.end(), in.begin(), in.end());
+    }
+    auto view = components::MakeWallView(c.plane_cam, pixels, frame.depth, frame.camera,
+                                         *frame.T_world_camera, up_world, completed.top_edge[i]);
+    if (!view) continue;
+    views.push_back(*view);
+    view_component.push_back(i);
+  }
+  const auto judged = free_top_memory_.Update(views, up_world.normalized());
+  for (size_t k = 0; k < views.size(); ++k) seen_free[view_component[k]] = judged.reject[k];
+  return seen_free;
 }
 
 FrameResult Pipeline::ProcessFrame(const RgbdFrame& frame, const semantics::LabelMap& labels) {

@@ -12,6 +12,7 @@
 
 #include "strux/components/completion.hpp"
 #include "strux/components/component.hpp"
+#include "strux/components/free_top_memory.hpp"
 #include "strux/components/fusion.hpp"
 #include "strux/components/structural_validation.hpp"
 #include "strux/detection/plane_detector.hpp"
@@ -25,12 +26,13 @@ namespace strux::pipeline {
 
 /// All stage configurations of the pipeline (YAML keys = field names, nested).
 struct PipelineConfig {
-  detection::PlaneDetectorConfig detector;   ///< Stage 1: geometric estimator.
-  semantics::SemanticPlanesConfig semantic;  ///< Stage 2: semantic planes.
-  components::FusionConfig fusion;           ///< Stage 3: geometric-semantic fusion.
-  components::ValidationConfig validation;   ///< Stage 4: dangling removal + validation.
-  components::CompletionConfig completion;   ///< Stage 4b: completion + free-top test.
-  KeyframeConfig keyframes;                  ///< Which frames the runtime processes.
+  detection::PlaneDetectorConfig detector;          ///< Stage 1: geometric estimator.
+  semantics::SemanticPlanesConfig semantic;         ///< Stage 2: semantic planes.
+  components::FusionConfig fusion;                  ///< Stage 3: geometric-semantic fusion.
+  components::ValidationConfig validation;          ///< Stage 4: dangling removal + validation.
+  components::CompletionConfig completion;          ///< Stage 4b: completion + free-top test.
+  components::FreeTopMemoryConfig free_top_memory;  ///< Stage 4c: free-top verdicts over time.
+  KeyframeConfig keyframes;                         ///< Which frames the runtime processes.
 
   void Validate() const {
     detector.Validate();
@@ -38,6 +40,7 @@ struct PipelineConfig {
     fusion.Validate();
     validation.Validate();
     completion.Validate();
+    free_top_memory.Validate();
     keyframes.Validate();
   }
   template <class Self, class V>
@@ -47,6 +50,7 @@ struct PipelineConfig {
     v("fusion", self.fusion);
     v("validation", self.validation);
     v("completion", self.completion);
+    v("free_top_memory", self.free_top_memory);
     v("keyframes", self.keyframes);
   }
 };
@@ -95,7 +99,8 @@ struct FrameResult {
   StageTimings timings;                  ///< Per-stage wall-clock times.
 };
 
-/// The per-frame pipeline. Holds the stage objects and the sequence state (the lowest floor).
+/// The per-frame pipeline. Holds the stage objects and the sequence state (the lowest floor, the
+/// free-top memory).
 /// DetectGeometry and ExtractSemantics touch disjoint state and may run concurrently on two
 /// threads; Combine must be called in frame order.
 class Pipeline {
@@ -111,22 +116,33 @@ class Pipeline {
   /// Stage 2b (semantic planes) on a label map of the frame (empty map: `none`). Not
   /// thread-safe with itself (scratch buffers), but independent of DetectGeometry.
   SemanticResult ExtractSemantics(const RgbdFrame& frame, const semantics::LabelMap& labels);
-  /// Stages 3-4 on the two halves; updates the floor tracker. Call in frame order.
+  /// Stages 3-4 on the two halves; updates the sequence state. Call in frame order.
   FrameResult Combine(const RgbdFrame& frame, GeometricResult geometric, SemanticResult semantic);
   /// The whole pipeline on one frame, on this thread: ExtractSemantics, DetectGeometry, Combine.
   FrameResult ProcessFrame(const RgbdFrame& frame, const semantics::LabelMap& labels);
-  /// Forgets the sequence state (floor tracker).
-  void Reset() { floor_tracker_.Reset(); }
+  /// Forgets the sequence state (floor tracker, free-top memory).
+  void Reset() {
+    floor_tracker_.Reset();
+    free_top_memory_.Reset();
+  }
 
   const PipelineConfig& config() const { return config_; }
   const semantics::ClassMap& class_map() const { return semantic_.class_map(); }
 
  private:
+  /// Stage 4c on a posed frame: per component, 1 = a wall rejected by the free-top memory.
+  std::vector<uint8_t> RememberFreeTops(const RgbdFrame& frame,
+                                        const std::vector<DetectedPlane>& planes,
+                                        const std::vector<components::Component>& comps,
+                                        const components::CompletionResult& completed,
+                                        const Eigen::Vector3d& up_world);
+
   PipelineConfig config_;
   detection::PlaneDetector detector_;
   semantics::SemanticPlaneExtractor semantic_;
   components::StructuralValidator validator_;
   components::FloorTracker floor_tracker_;
+  components::FreeTopMemory free_top_memory_;
   std::optional<Eigen::Vector3d> gravity_world_;
 };
 

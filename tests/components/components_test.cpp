@@ -358,8 +358,8 @@ TEST(CompleteComponents, AddsLabelledPixelsOnThePlaneOnly) {
   EXPECT_TRUE(none.pixels[0].empty());
 }
 
-/// A cupboard front called "wall" has the wall behind it above its top edge: rejected. The real
-/// wall meets the ceiling (a concave junction) where its top is in view: kept.
+/// A cupboard front called "wall" has the wall behind it above its top edge: free. The real wall
+/// meets the ceiling (a concave junction) where its top is in view: closed; out of view: unknown.
 TEST(CompleteComponents, FreeTopRejectsCupboardFrontKeepsWall) {
   for (const double target_z : {0.6, 2.2}) {
     const Eigen::Isometry3d pose =
@@ -373,12 +373,15 @@ TEST(CompleteComponents, FreeTopRejectsCupboardFrontKeepsWall) {
     const Eigen::Vector3d up_cam = pose.linear().transpose() * Eigen::Vector3d::UnitZ();
     const CompletionResult r = CompleteComponents(
         k.planes, comps, Image<uint8_t>(), k.lf.frame.depth, k.lf.frame.camera, 1, up_cam, cfg);
-    EXPECT_EQ(r.free_top[0], 0) << "wall, target z " << target_z;
-    EXPECT_EQ(r.free_top[1], 1) << "cupboard front, target z " << target_z;
+    // Looking down (target z 0.6) the wall's top is above the image: nothing to say. Looking
+    // up, it meets the ceiling: closed.
+    EXPECT_EQ(r.top_edge[0], target_z < 1.0 ? TopEdge::kUnknown : TopEdge::kClosed)
+        << "wall, target z " << target_z;
+    EXPECT_EQ(r.top_edge[1], TopEdge::kFree) << "cupboard front, target z " << target_z;
     cfg.reject_free_top_walls = false;
     const CompletionResult off = CompleteComponents(
         k.planes, comps, Image<uint8_t>(), k.lf.frame.depth, k.lf.frame.camera, 1, up_cam, cfg);
-    EXPECT_EQ(off.free_top[1], 0);
+    EXPECT_EQ(off.top_edge[1], TopEdge::kUnknown);
   }
 }
 

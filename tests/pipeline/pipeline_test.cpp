@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <deque>
 
 #include "strux/pipeline/keyframes.hpp"
@@ -117,6 +118,47 @@ TEST(Pipeline, KitchenGivesWallsAndFloorButNoFurniture) {
   size_t accounted = r.rejected.size();
   for (const auto& c : r.components) accounted += c.plane_indices.size();
   EXPECT_EQ(accounted, r.planes.size());  // every plane is a component or has a reason
+}
+
+/// A 2 m cupboard that the segmentation calls wall (every face labelled wall). Seen from across
+/// the room its top edge has the wall behind it above: wall_free_top. Seen close up, looking
+/// down, its top is out of view; the free-top memory still rejects it (wall_free_top_seen),
+/// and without the memory it would pass as a wall.
+TEST(Pipeline, FreeTopMemoryRejectsCupboardFrontWhoseTopLeftTheView) {
+  testing::Scene scene = testing::BoxRoom(5.0, 4.0, 2.7);
+  testing::AddBox(scene, {4.4, 0.8, 0.0}, {5.0, 2.4, 2.0}, testing::kNyuWall);
+  auto is_front = [](const components::Component& c, const Eigen::Isometry3d& T) {
+    const Plane w = c.plane_cam.Transformed(T);
+    return std::abs(w.normal.x()) > 0.98 && std::abs(std::abs(w.d) - 4.4) < 0.08;
+  };
+  const std::vector<Eigen::Isometry3d> poses = {
+      testing::LookAt({1.0, 1.6, 1.5}, {4.4, 1.6, 1.6}),
+      testing::LookAt({1.2, 1.5, 1.5}, {4.4, 1.6, 1.6}),
+      testing::LookAt({3.7, 1.6, 1.5}, {4.4, 1.6, 0.9}),
+  };
+  std::vector<testing::LabelledFrame> seq;
+  for (size_t i = 0; i < poses.size(); ++i)
+    seq.push_back(testing::RenderLabelled(scene, Cam(), poses[i], i));
+  for (const bool memory : {true, false}) {
+    PipelineConfig cfg;
+    cfg.free_top_memory.enabled = memory;
+    Pipeline p(cfg, ClassMap::Preset("nyu40"), Eigen::Vector3d(0, 0, -1));
+    std::vector<FrameResult> results;
+    for (const auto& lf : seq) results.push_back(p.ProcessFrame(lf.frame, lf.labels));
+    auto count_reason = [](const FrameResult& r, components::RejectReason reason) {
+      return std::count_if(r.rejected.begin(), r.rejected.end(),
+                           [&](const components::RejectedPlane& x) { return x.reason == reason; });
+    };
+    for (size_t i = 0; i < 2; ++i) {
+      EXPECT_GE(count_reason(results[i], components::RejectReason::kWallFreeTop), 1) << i;
+      for (const auto& c : results[i].components) EXPECT_FALSE(is_front(c, poses[i])) << i;
+    }
+    const FrameResult& close = results[2];
+    const bool front_kept = std::any_of(close.components.begin(), close.components.end(),
+                                        [&](const auto& c) { return is_front(c, poses[2]); });
+    EXPECT_EQ(front_kept, !memory) << "memory " << memory;
+    EXPECT_EQ(count_reason(close, components::RejectReason::kWallFreeTopSeen) >= 1, memory);
+  }
 }
 
 /// Without segmentation (the `none` ablation) the table top is still no floor (it is a step
