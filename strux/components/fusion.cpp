@@ -58,9 +58,16 @@ FusionResult Fuse(const std::vector<DetectedPlane>& planes,
       if (m.score >= config.min_score) pairs.push_back(m);
     }
   }
-  // One-to-one greedy assignment by decreasing score (ties: lower indices first, deterministic).
-  std::sort(pairs.begin(), pairs.end(), [](const FusionMatch& a, const FusionMatch& b) {
-    if (a.score != b.score) return a.score > b.score;
+  // One-to-one greedy assignment by decreasing support: score x inliers, the labelled pixels
+  // that agree. By score alone a small fragment of a wall (all its few pixels labelled wall)
+  // would take the wall's semantic plane from the wall itself (ties: lower indices first).
+  auto support = [&](const FusionMatch& m) {
+    return m.score *
+           static_cast<double>(planes[static_cast<size_t>(m.plane_index)].inlier_pixels.size());
+  };
+  std::sort(pairs.begin(), pairs.end(), [&](const FusionMatch& a, const FusionMatch& b) {
+    const double sa = support(a), sb = support(b);
+    if (sa != sb) return sa > sb;
     if (a.plane_index != b.plane_index) return a.plane_index < b.plane_index;
     return a.semantic_index < b.semantic_index;
   });

@@ -3,8 +3,10 @@
 /// Stage 3 of the paper (Geometric-Semantic Fusion): associates geometric planes Pi with
 /// semantic planes Pi_Psi. A pair scores by normal angle, offset difference and pixel overlap;
 /// a pair above the threshold validates the geometric plane and gives it the label. The
-/// assignment is one-to-one, greedy by decreasing score; with accept_fragments, geometric planes
-/// left over may then match an already assigned semantic plane (pieces of one surface).
+/// assignment is one-to-one, greedy by decreasing support (score x geometric inliers, so a wall
+/// wins its semantic plane over a small coplanar fragment of it); with accept_fragments,
+/// geometric planes left over may then match an already assigned semantic plane (pieces of one
+/// surface).
 
 #include <stdexcept>
 #include <vector>

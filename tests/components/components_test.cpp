@@ -103,6 +103,36 @@ TEST(Fuse, AssignmentIsOneToOneWithoutFragments) {
   EXPECT_EQ(k.fused.matches.size(), k.fused.validated.size());
 }
 
+/// One semantic wall plane, two coplanar geometric pieces: a large wall whose inliers are 80 %
+/// labelled wall (a wrong blob on it) and a 20-pixel fragment labelled wall throughout. The
+/// fragment scores higher, but the one-to-one assignment goes by support (score x inliers): the
+/// wall is validated, the fragment is not.
+TEST(Fuse, LargeWallWinsOverACoplanarFragment) {
+  const int W = 100, H = 100;
+  const Plane wall_cam{Eigen::Vector3d(0, 0, -1), 3.0};
+  semantics::SemanticPlanesResult sem;
+  sem.has_segmentation = true;
+  sem.class_image = Image<uint8_t>(W, H, 1, static_cast<uint8_t>(SemanticClass::kWall));
+  for (int v = 0; v < 20; ++v)  // a 20 % blob of another class over the big wall
+    for (int u = 0; u < W; ++u) sem.class_image.data[static_cast<size_t>(v) * W + u] = 0;
+  semantics::SemanticPlane sp;
+  sp.label = SemanticClass::kWall;
+  sp.plane_cam = wall_cam;
+  sem.planes.push_back(sp);
+  DetectedPlane big, fragment;
+  big.plane_cam = fragment.plane_cam = wall_cam;
+  for (int i = 0; i < 90 * W; ++i) big.inlier_pixels.push_back(i);  // rows 0..89
+  for (int i = 95 * W; i < 95 * W + 20; ++i) fragment.inlier_pixels.push_back(i);
+  FusionConfig fc;
+  fc.accept_fragments = false;
+  const FusionResult fused = Fuse({fragment, big}, sem, W, H, fc);
+  ASSERT_EQ(fused.validated.size(), 1u);
+  EXPECT_EQ(fused.validated[0].plane_index, 1);
+  ASSERT_EQ(fused.rejected.size(), 1u);
+  EXPECT_EQ(fused.rejected[0].plane_index, 0);
+  EXPECT_EQ(fused.rejected[0].reason, RejectReason::kNoSemanticMatch);
+}
+
 TEST(FusionConfig, RejectsBadValues) {
   FusionConfig c;
   c.min_overlap = 2.0;
