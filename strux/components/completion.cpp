@@ -7,12 +7,6 @@
 namespace strux::components {
 namespace {
 
-float Sigma(const CompletionConfig& c, float z) {
-  const float dz = z - static_cast<float>(c.noise_z0_m);
-  return static_cast<float>(c.noise_sigma0_m) +
-         static_cast<float>(c.noise_quadratic_per_m) * dz * dz;
-}
-
 /// Step 1: unclaimed labelled pixels within the noise band join the closest component.
 void CompleteInto(const std::vector<DetectedPlane>& planes,
                   const std::vector<Component>& components, const Image<uint8_t>& class_image,
@@ -41,6 +35,7 @@ void CompleteInto(const std::vector<DetectedPlane>& planes,
     cand.push_back({c.plane_cam.normal.cast<float>(), static_cast<float>(c.plane_cam.d),
                     static_cast<uint8_t>(c.label)});
   }
+  const DepthNoiseModel noise = config.depth_noise();
   const float k = static_cast<float>(config.sigma_factor);
   const float bmin = static_cast<float>(config.min_band_m);
   const float bmax = static_cast<float>(config.max_band_m);
@@ -62,7 +57,7 @@ void CompleteInto(const std::vector<DetectedPlane>& planes,
       const float z = depth.MetresAt(i);
       if (!(z > 0.0f && z <= zmax)) continue;
       const Eigen::Vector3f p((static_cast<float>(u) - cx) / fx * z, yf * z, z);
-      const float band = std::clamp(k * Sigma(config, z), bmin, bmax);
+      const float band = std::clamp(k * noise.Sigma(z), bmin, bmax);
       int best = -1;
       float best_r = 1.0f;  // residual / band
       for (size_t c = 0; c < cand.size(); ++c) {
@@ -91,6 +86,7 @@ void FreeTopTest(const std::vector<DetectedPlane>& planes, const std::vector<Com
   const int W = depth.width(), H = depth.height();
   std::vector<int> top(static_cast<size_t>(W));
   const int k = 2 * stride_px;  // half-width of the edge slope check, pixels
+  const DepthNoiseModel noise = config.depth_noise();
   for (size_t ci = 0; ci < components.size(); ++ci) {
     const Component& c = components[ci];
     if (c.label != SemanticClass::kWall) continue;
@@ -130,7 +126,7 @@ void FreeTopTest(const std::vector<DetectedPlane>& planes, const std::vector<Com
         }
         const Eigen::Vector3d p((u - camera.cx) / camera.fx * z, (v - camera.cy) / camera.fy * z,
                                 z);
-        const double band = std::max(config.min_band_m, 3.0 * Sigma(config, z));
+        const double band = std::max(config.min_band_m, 3.0 * noise.Sigma(z));
         // Signed distance of the measured point from the continued plane (the normal faces the
         // camera: < 0 is behind it). Perpendicular, not along the ray: a wall seen at a grazing
         // angle has large depth differences for points just off its plane.

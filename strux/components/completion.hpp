@@ -27,6 +27,7 @@
 
 #include "strux/components/component.hpp"
 #include "strux/geometry/camera.hpp"
+#include "strux/geometry/depth_noise.hpp"
 #include "strux/geometry/image.hpp"
 #include "strux/geometry/plane.hpp"
 
@@ -53,6 +54,10 @@ struct CompletionConfig {
   double min_decided_fraction = 0.3;      ///< ... and this share of the columns it spans.
   double max_roll_deg = 30.0;             ///< Test only when image up is within this of world up.
 
+  /// The depth noise model of the three noise_* fields.
+  DepthNoiseModel depth_noise() const {
+    return {noise_sigma0_m, noise_quadratic_per_m, noise_z0_m};
+  }
   void Validate() const {
     if (!(sigma_factor > 0.0 && min_band_m > 0.0 && max_band_m >= min_band_m))
       throw std::invalid_argument(

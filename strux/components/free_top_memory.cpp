@@ -86,12 +86,12 @@ FreeTopMemoryResult FreeTopMemory::Update(const std::vector<WallView>& views,
   FreeTopMemoryResult out;
   out.reject.assign(views.size(), 0);
   if (!config_.enabled) return out;
-  // Judge every view by the memory as it was before this frame.
-  std::vector<int> match(views.size(), -1);
+  // Judge the views that could not judge themselves by the memory as it was before this frame.
   for (size_t i = 0; i < views.size(); ++i) {
-    match[i] = Match(views[i]);
-    if (match[i] < 0 || views[i].top != TopEdge::kUnknown) continue;
-    const Surface& s = surfaces_[static_cast<size_t>(match[i])];
+    if (views[i].top != TopEdge::kUnknown) continue;
+    const int mi = Match(views[i]);
+    if (mi < 0) continue;
+    const Surface& s = surfaces_[static_cast<size_t>(mi)];
     out.reject[i] = s.free_views >= config_.min_free_views &&
                     s.closed_views <= config_.max_closed_ratio * s.free_views;
   }
@@ -102,8 +102,8 @@ FreeTopMemoryResult FreeTopMemory::Update(const std::vector<WallView>& views,
     if (!along) continue;
     // Matched again against the memory as updated so far: views of one surface in one frame
     // (a wall split by an occluder) fold into one surface.
-    match[i] = Match(v);
-    if (match[i] < 0) {
+    const int mi = Match(v);
+    if (mi < 0) {
       Surface s;
       s.plane_world = v.plane_world;
       s.along_dir = *along;
@@ -124,7 +124,7 @@ FreeTopMemoryResult FreeTopMemory::Update(const std::vector<WallView>& views,
       }
       continue;
     }
-    Surface& s = surfaces_[static_cast<size_t>(match[i])];
+    Surface& s = surfaces_[static_cast<size_t>(mi)];
     // Running mean of the plane through the views' mid points, weighted by the view count.
     const double w = 1.0 / (s.views + 1);
     const Eigen::Vector3d mid = 0.5 * (v.end_a_world + v.end_b_world);

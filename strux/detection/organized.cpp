@@ -25,12 +25,6 @@ namespace strux::detection::internal {
 
 namespace {
 
-/// sigma(z) of the axial depth noise model, metres.
-struct NoiseModel {
-  float a, b, z0;
-  float Sigma(float z) const { return a + b * (z - z0) * (z - z0); }
-};
-
 /// Converts float cell sums to double running sums.
 PlaneStats ToStats(const CellSums& c) {
   PlaneStats s;
@@ -204,8 +198,7 @@ std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const Pinhol
   const int cs = cfg.cell_size_px / st;                        // cell edge, sampled pixels
   const int gw = (sw + cs - 1) / cs, gh = (sh + cs - 1) / cs;  // cell grid
   const int ncells = gw * gh;
-  const NoiseModel noise{static_cast<float>(cfg.noise_a_m), static_cast<float>(cfg.noise_b_per_m),
-                         static_cast<float>(cfg.noise_z0_m)};
+  const DepthNoiseModel noise = cfg.depth_noise();
 
   // ---- 1. Fused back-projection, range filter and per-cell sums. ----
   s.x_of_col.resize(sw);

@@ -12,6 +12,7 @@
 
 #include "strux/geometry/camera.hpp"
 #include "strux/geometry/config.hpp"
+#include "strux/geometry/depth_noise.hpp"
 #include "strux/geometry/image.hpp"
 #include "strux/geometry/plane.hpp"
 
@@ -114,6 +115,8 @@ struct OrganizedConfig {
   /// 1 / stride_px^2).
   int min_inliers = 400;
 
+  /// The depth noise model of the three noise_* fields.
+  DepthNoiseModel depth_noise() const { return {noise_a_m, noise_b_per_m, noise_z0_m}; }
   /// Throws std::invalid_argument for a value outside its meaningful range.
   void Validate() const;
   template <class Self, class V>
@@ -182,6 +185,8 @@ struct RansacConfig {
   /// Depth where sigma(z) is minimal, metres.
   double noise_z0_m = 0.4;
 
+  /// The depth noise model of the three noise_* fields.
+  DepthNoiseModel depth_noise() const { return {noise_a_m, noise_b_per_m, noise_z0_m}; }
   /// Throws std::invalid_argument for a value outside its meaningful range.
   void Validate() const;
   template <class Self, class V>

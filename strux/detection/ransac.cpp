@@ -316,10 +316,10 @@ std::vector<DetectedPlane> DetectRansac(const DepthImage& depth, const PinholeCa
         // precision): the far inliers' larger depth noise no longer tilts the plane. Inliers,
         // stats, centroid and extent stay unweighted; the RMSE is measured against the new plane.
         const Eigen::Vector3d ref = dp->centroid_cam;
+        const DepthNoiseModel noise = cfg.depth_noise();
         PlaneStats ws;
         for (const int32_t i : members) {
-          const double dz = s.z[i] - cfg.noise_z0_m;
-          const double sigma = cfg.noise_a_m + cfg.noise_b_per_m * dz * dz;
+          const double sigma = noise.Sigma(static_cast<double>(s.z[i]));
           ws.Add(Eigen::Vector3d(s.x[i] - ref.x(), s.y[i] - ref.y(), s.z[i] - ref.z()),
                  1.0 / (sigma * sigma));
         }

@@ -149,9 +149,7 @@ SemanticPlanesResult SemanticPlaneExtractor::Extract(const LabelMap& labels,
   sc.grid.assign(static_cast<size_t>(gw) * gh, -1);
   sc.samples.clear();
   sc.samples.reserve(sc.grid.size());
-  const float s0 = static_cast<float>(config_.noise_sigma0_m);
-  const float s2 = static_cast<float>(config_.noise_quadratic_per_m);
-  const float z0 = static_cast<float>(config_.noise_z0_m);
+  const DepthNoiseModel noise = config_.depth_noise();
   const float k_sig = static_cast<float>(config_.inlier_sigmas);
   const float min_thr = static_cast<float>(config_.min_inlier_threshold_m);
   const float zmin = static_cast<float>(config_.min_depth_m);
@@ -167,8 +165,7 @@ SemanticPlanesResult SemanticPlaneExtractor::Extract(const LabelMap& labels,
       if (!IsBuildingClass(c)) continue;
       const float z = depth.MetresAt(i);
       if (!(z >= zmin && z <= zmax)) continue;
-      const float dz = z - z0;
-      const float sigma = s0 + s2 * dz * dz;
+      const float sigma = noise.Sigma(z);
       const float cf = conf ? conf[i] : 1.0f;
       Sample smp;
       smp.p = Eigen::Vector3f((u - cx) * z / fx, (v - cy) * z / fy, z);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "strux/geometry/camera.hpp"
+#include "strux/geometry/depth_noise.hpp"
 #include "strux/geometry/image.hpp"
 #include "strux/geometry/plane.hpp"
 #include "strux/semantics/class_map.hpp"
@@ -38,6 +39,10 @@ struct SemanticPlanesConfig {
   double noise_z0_m = 0.4;                ///< z0, metres.
   uint32_t seed = 1;                      ///< RANSAC seed (mixed with the frame index).
 
+  /// The depth noise model of the three noise_* fields.
+  DepthNoiseModel depth_noise() const {
+    return {noise_sigma0_m, noise_quadratic_per_m, noise_z0_m};
+  }
   void Validate() const {
     if (stride_px < 1 || min_segment_samples < 3 || min_plane_samples < 3 ||
         max_planes_per_segment < 1 || ransac_iterations < 1 || ransac_eval_samples < 3)
