@@ -177,6 +177,7 @@ std::vector<uint8_t> Pipeline::RememberFreeTops(const RgbdFrame& frame,
                                                 const components::CompletionResult& completed,
                                                 const Eigen::Vector3d& up_world) {
   std::vector<uint8_t> seen_free(comps.size(), 0);
+  if (!config_.free_top_memory.enabled) return seen_free;  // skip the back-projection too
   std::vector<components::WallView> views;
   std::vector<size_t> view_component;
   std::vector<int32_t> pixels;
