@@ -154,13 +154,14 @@ void RunDetect(const DetectOptions& o) {
     return;
   }
 
-  detection::PlaneDetector detector(cfg);
+  detection::PlaneDetector detector(cfg, pipeline_cfg.sensor);
   io::JsonlWriter writer(o.out_dir, "planes.jsonl");
-  // The effective configuration, loadable again with --config; under its final name only when
-  // the run succeeds (as planes.jsonl).
-  PendingTextFile config_file(
-      o.out_dir + "/detect_config.yaml",
-      "# strux detect --dataset " + o.dataset + "\n" + io::ConfigToYaml(cfg, "detector"));
+  // The effective configuration (the sensor and the detector: a pipeline YAML), loadable again
+  // with --config; under its final name only when the run succeeds (as planes.jsonl).
+  PendingTextFile config_file(o.out_dir + "/detect_config.yaml",
+                              "# strux detect --dataset " + o.dataset + "\n" +
+                                  io::ConfigToYaml(pipeline_cfg.sensor, "sensor") +
+                                  io::ConfigToYaml(cfg, "detector"));
 
   Progress progress(!o.quiet && ::isatty(::fileno(stderr)) == 1, selected.size());
   std::vector<double> times_ms;

@@ -1,6 +1,7 @@
 /// strux eval: metrics against ground truth. `strux eval frames --gt DIR --pred OUT`: frame-level
 /// precision / recall / F1 of the building components of `strux detect --segmenter ...` against a
-/// strux synth sequence, as in the paper's Table III.
+/// strux synth sequence, as in the paper's Table III. `strux eval floor --dataset SPEC --pred OUT`:
+/// per frame, is the reference floor among the planes / floor components of a run.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include "apps/commands.hpp"
 
 #ifdef STRUX_HAS_EVAL
+#include "eval/floor_eval.hpp"
 #include "eval/synth_eval.hpp"
 #endif
 
@@ -32,6 +34,19 @@ struct EvalOptions {
   double min_coverage = 0.30;
   int min_pixels = 1000;
   double min_fraction = 0.01;
+};
+
+struct FloorOptions {
+  std::vector<std::string> dataset;
+  std::vector<std::string> pred;
+  std::string json;
+  std::string reference = "auto";
+  double angle_tol_deg = 2.0;
+  double offset_tol_m = 0.03;
+  double min_visible_fraction = 3000.0 / 307200.0;
+  int block = 100;
+  int max_fit_frames = 200;
+  int fit_block = 0;
 };
 
 #ifdef STRUX_HAS_EVAL
@@ -83,7 +98,72 @@ void RunEvalFrames(const EvalOptions& o) {
   if (!o.csv.empty()) WriteText(o.csv, eval::FormatCsv(results));
   if (!o.json.empty()) WriteText(o.json, eval::FormatJson(results));
 }
+
+void RunEvalFloor(const FloorOptions& o) {
+  if (o.dataset.size() != o.pred.size())
+    throw std::runtime_error("give --dataset and --pred the same number of times");
+  eval::FloorEvalConfig cfg;
+  cfg.angle_tol_deg = o.angle_tol_deg;
+  cfg.offset_tol_m = o.offset_tol_m;
+  cfg.min_visible_fraction = o.min_visible_fraction;
+  cfg.block_frames = o.block;
+  cfg.max_fit_frames = o.max_fit_frames;
+  cfg.fit_block_frames = o.fit_block;
+  cfg.reference = FromString<eval::FloorReference>(o.reference);
+  cfg.Validate();
+  std::vector<eval::FloorSequenceResult> results;
+  for (size_t i = 0; i < o.dataset.size(); ++i)
+    results.push_back(eval::EvaluateFloorSequence(o.dataset[i], o.pred[i], cfg));
+  std::fputs(eval::FormatFloorTable(results, cfg).c_str(), stdout);
+  if (!o.json.empty()) WriteText(o.json, eval::FormatFloorJson(results, cfg));
+}
 #endif
+
+/// Adds `strux eval floor`.
+void RegisterEvalFloor(CLI::App* sub) {
+  auto o = std::make_shared<FloorOptions>();
+  CLI::App* floor = sub->add_subcommand(
+      "floor",
+      "Per frame: is the reference floor among the run's planes / floor components "
+      "(2 deg, 3 cm)?");
+  floor->add_option("--dataset", o->dataset, "Dataset spec KIND:DIR (repeat with --pred)")
+      ->required();
+  floor->add_option("--pred", o->pred, "strux detect output folder (planes.jsonl)")->required();
+  floor->add_option("--json", o->json, "Also write the results (per frame too) as JSON");
+  floor
+      ->add_option("--reference", o->reference,
+                   "Reference floor: auto (ground truth when DIR/scene.json exists, else fit), "
+                   "gt, fit")
+      ->check(CLI::IsMember({"auto", "gt", "fit"}))
+      ->capture_default_str();
+  floor->add_option("--angle-tol-deg", o->angle_tol_deg, "Max normal angle, degrees")
+      ->capture_default_str();
+  floor->add_option("--offset-tol-m", o->offset_tol_m, "Max offset difference, metres")
+      ->capture_default_str();
+  floor
+      ->add_option("--min-visible-fraction", o->min_visible_fraction,
+                   "A frame sees the floor when this fraction of its pixels lie within 3 cm of "
+                   "it (3000 px at 640x480)")
+      ->capture_default_str();
+  floor->add_option("--block", o->block, "Table rows per block of N frame indices (0: none)")
+      ->capture_default_str();
+  floor
+      ->add_option("--max-fit-frames", o->max_fit_frames,
+                   "Fit the reference floor to at most N posed frames (evenly spaced)")
+      ->capture_default_str();
+  floor
+      ->add_option("--fit-block", o->fit_block,
+                   "Fit one reference floor per block of N frame indices (0: one for the "
+                   "whole sequence)")
+      ->capture_default_str();
+  floor->callback([o]() {
+#ifdef STRUX_HAS_EVAL
+    RunEvalFloor(*o);
+#else
+    throw std::runtime_error("strux was built without strux::eval (needs strux::synth_io)");
+#endif
+  });
+}
 
 }  // namespace
 
@@ -116,6 +196,7 @@ void RegisterEval(CLI::App& app) {
     throw std::runtime_error("strux was built without strux::eval (needs strux::synth_io)");
 #endif
   });
+  RegisterEvalFloor(sub);
 }
 
 }  // namespace strux::apps

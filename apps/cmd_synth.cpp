@@ -26,10 +26,37 @@ struct SynthOptions {
   bool list_presets = false;
   bool no_noise = false;
   bool quiet = false;
+  std::string depth_bias = "none";
+  double hfov_deg = 0.0;                 // 0: not given
+  synth::DepthBiasConfig bias_override;  // fields set only when given (see ApplyCamera)
   synth::SynthConfig config;
 };
 
-void RunSynth(const SynthOptions& o) {
+/// Camera and depth bias from the options: --hfov-deg (square pixels, centred principal point),
+/// the principal point at the image centre when --width/--height change and --cx/--cy are not
+/// given, and the --depth-bias preset with the explicit --bias-* fields over it.
+void ApplyCameraAndBias(const SynthOptions& o, const CLI::App& cmd, synth::RenderConfig& r) {
+  const bool size_given = cmd.count("--width") > 0 || cmd.count("--height") > 0;
+  const double cx = r.cx, cy = r.cy;  // as given (or the defaults)
+  if (o.hfov_deg != 0.0) r.SetHorizontalFov(r.width, r.height, o.hfov_deg);
+  if (size_given || o.hfov_deg != 0.0) {
+    r.cx = cmd.count("--cx") ? cx : 0.5 * (r.width - 1);
+    r.cy = cmd.count("--cy") ? cy : 0.5 * (r.height - 1);
+  }
+  r.depth_bias = synth::DepthBiasFor(FromString<synth::DepthBiasPreset>(o.depth_bias));
+  synth::DepthBiasConfig& b = r.depth_bias;
+  if (cmd.count("--bias-range-quad-per-m")) b.range_quad_per_m = o.bias_override.range_quad_per_m;
+  if (cmd.count("--bias-range-z0-m")) b.range_z0_m = o.bias_override.range_z0_m;
+  if (cmd.count("--bias-scale-error")) b.scale_error = o.bias_override.scale_error;
+  if (cmd.count("--bias-radial-per-tan2")) b.radial_per_tan2 = o.bias_override.radial_per_tan2;
+  try {
+    b.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("strux synth: --depth-bias / --bias-*: ") + e.what());
+  }
+}
+
+void RunSynth(const SynthOptions& o, const CLI::App& cmd) {
   // Frame buffers are allocated and freed at frame rate: keep them on the heap instead of
   // mmap/munmap, whose page faults cost more than the ray casting itself (notably in VMs).
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
@@ -50,6 +77,7 @@ void RunSynth(const SynthOptions& o) {
   cfg.seg_noise = FromString<synth::SegNoiseLevel>(o.seg_noise);
   cfg.write_seg = !o.no_seg;
   if (o.no_noise) cfg.render.noise.enabled = false;
+  ApplyCameraAndBias(o, cmd, cfg.render);
   const auto progress = [&](size_t done, size_t total) {
     if (!o.quiet && (done % 30 == 0 || done == total)) {
       std::fprintf(stderr, "\rstrux synth: %zu/%zu frames", done, total);
@@ -88,8 +116,10 @@ void RegisterSynth(CLI::App& app) {
   cmd->add_flag("--no-noise", opts->no_noise, "Exact depth (no Kinect noise model)");
   cmd->add_flag("--dump-scene", opts->dump_scene, "Print the scene description (YAML) and exit");
   cmd->add_flag("--list-presets", opts->list_presets, "Print the preset names and exit");
-  cmd->add_option("--fx", opts->config.render.fx, "Focal length x, pixels")->capture_default_str();
-  cmd->add_option("--fy", opts->config.render.fy, "Focal length y, pixels")->capture_default_str();
+  auto* fx = cmd->add_option("--fx", opts->config.render.fx, "Focal length x, pixels")
+                 ->capture_default_str();
+  auto* fy = cmd->add_option("--fy", opts->config.render.fy, "Focal length y, pixels")
+                 ->capture_default_str();
   cmd->add_option("--cx", opts->config.render.cx, "Principal point x, pixels")
       ->capture_default_str();
   cmd->add_option("--cy", opts->config.render.cy, "Principal point y, pixels")
@@ -98,10 +128,29 @@ void RegisterSynth(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--height", opts->config.render.height, "Image height, pixels")
       ->capture_default_str();
+  cmd->add_option("--hfov-deg", opts->hfov_deg,
+                  "Horizontal field of view, degrees: fx = fy = (W/2)/tan(hfov/2), principal "
+                  "point at the centre (square pixels; the vertical FOV follows from W x H)")
+      ->excludes(fx)
+      ->excludes(fy)
+      ->check(CLI::Range(1.0, 179.0));
   cmd->add_option("--speed", opts->config.trajectory.speed_mps, "Walking speed, m/s")
       ->capture_default_str();
+  cmd->add_option("--depth-bias", opts->depth_bias,
+                  "Systematic depth error: none, kinect (a few cm at 4-5 m and toward the "
+                  "corners), strong; the --bias-* options override its fields")
+      ->check(CLI::IsMember({"none", "kinect", "strong"}))
+      ->capture_default_str();
+  cmd->add_option("--bias-range-quad-per-m", opts->bias_override.range_quad_per_m,
+                  "Range bias a of a (z - z0)^2, 1/m (signed)");
+  cmd->add_option("--bias-range-z0-m", opts->bias_override.range_z0_m,
+                  "Depth z0 of zero range bias, m");
+  cmd->add_option("--bias-scale-error", opts->bias_override.scale_error,
+                  "Linear depth scale error s of s z (signed, e.g. 0.005)");
+  cmd->add_option("--bias-radial-per-tan2", opts->bias_override.radial_per_tan2,
+                  "Radial bias k of k (x^2 + y^2) z, x, y normalised image coordinates (signed)");
   cmd->add_flag("--quiet", opts->quiet, "No progress output");
-  cmd->callback([opts] { RunSynth(*opts); });
+  cmd->callback([opts, cmd] { RunSynth(*opts, *cmd); });
 }
 
 }  // namespace strux::apps

@@ -89,11 +89,12 @@ inline std::vector<std::string> PipelineSections() {
   return names.names;
 }
 
-/// Loads --config: a pipeline YAML (a map with any of the top-level sections detector:,
-/// semantic:, fusion:, validation:, keyframes:; keys = field names, see docs/cli.md) into the
-/// whole PipelineConfig, else a legacy file with only detector fields at the top level into
-/// PipelineConfig::detector. An empty path gives the defaults. Throws io::InputError naming the
-/// file, the key path and the problem (unknown key, bad value, failed validation).
+/// Loads --config: a pipeline YAML (a map with any of the top-level sections sensor:,
+/// detector:, semantic:, fusion:, validation:, completion:, free_top_memory:, keyframes:; keys =
+/// field names, see docs/cli.md) into the whole PipelineConfig, else a legacy file with only
+/// detector fields at the top level into PipelineConfig::detector. An empty path gives the
+/// defaults. Throws io::InputError naming the file, the key path and the problem (unknown key,
+/// bad value, failed validation).
 inline pipeline::PipelineConfig LoadPipelineConfig(const std::string& path) {
   pipeline::PipelineConfig cfg;
   if (path.empty()) return cfg;

@@ -34,6 +34,12 @@ int main(int argc, char** argv) {
                    "Voxel sizes (m) for the Open3D / PCL RANSAC peers")
       ->delimiter(',')
       ->capture_default_str();
+  planes
+      ->add_option("--methods", opt.methods,
+                   "Comma-separated name filters: keep only methods whose name contains one "
+                   "(case-insensitive), e.g. organized,RgbdPlane; x strux is relative to the first "
+                   "strux method kept")
+      ->delimiter(',');
   planes->add_option("--cpu", opt.cpu, "CPU to pin to with sched_setaffinity (-1: no pinning)")
       ->capture_default_str();
   planes->add_option("--part", part, "Which frames: all, real or synthetic")

@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -392,6 +393,29 @@ void WriteJson(const std::string& path, const std::vector<Row>& rows, const std:
   out << j.dump(2) << "\n";
 }
 
+std::string Lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+/// The methods whose name contains one of `filters` (case-insensitive), in their order. Throws
+/// std::invalid_argument naming a filter that matches no method.
+MethodList FilterMethods(MethodList all, const std::vector<std::string>& filters) {
+  std::vector<bool> used(filters.size(), false);
+  MethodList kept;
+  for (auto& m : all) {
+    bool keep = false;
+    for (size_t i = 0; i < filters.size(); ++i) {
+      if (Lower(m->Name()).find(Lower(filters[i])) != std::string::npos) keep = used[i] = true;
+    }
+    if (keep) kept.push_back(std::move(m));
+  }
+  for (size_t i = 0; i < filters.size(); ++i) {
+    if (!used[i]) throw std::invalid_argument("--methods: '" + filters[i] + "' matches no method");
+  }
+  return kept;
+}
+
 }  // namespace
 
 int RunPlanesBench(const PlanesBenchOptions& opt) {
@@ -444,6 +468,7 @@ int RunPlanesBench(const PlanesBenchOptions& opt) {
   if (wants("opencv")) skipped.push_back("opencv (opencv_rgbd not found at configure time)");
 #endif
   for (const auto& s : skipped) std::cerr << "strux-bench: skipping peer " << s << "\n";
+  if (!opt.methods.empty()) methods = FilterMethods(std::move(methods), opt.methods);
 
   if (methods.empty()) throw std::runtime_error("no method to run");
   std::vector<Row> rows;

@@ -13,6 +13,8 @@ struct PlanesBenchOptions {
   std::string data_dir;  ///< redkitchen-150-199 folder (skipped if absent).
   int repeats = 3;       ///< Timed runs of every method on every frame.
   std::vector<std::string> peers = {"open3d", "pcl", "opencv"};  ///< Peers besides strux.
+  std::vector<std::string> methods;  ///< Keep only methods whose name contains one of these
+                                     ///< (case-insensitive; empty = all).
   std::vector<double> voxel_sizes_m = {0.02, 0.05};  ///< Voxel sizes of the RANSAC peers.
   int cpu = 0;                  ///< CPU the process is pinned to (-1: no pinning).
   bool synthetic = true;        ///< Run the synthetic part.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "synth/random.hpp"
 
@@ -91,6 +92,51 @@ void DepthNoiseConfig::Validate() const {
   if (!(min_depth_m >= 0 && min_depth_m < max_depth_m)) fail("need 0 <= min_depth_m < max_depth_m");
 }
 
+void DepthBiasConfig::Validate() const {
+  auto check = [](const char* name, double value, double lo, double hi) {
+    if (!(std::isfinite(value) && value >= lo && value <= hi)) {
+      throw std::invalid_argument("DepthBiasConfig: " + std::string(name) + " = " +
+                                  std::to_string(value) + " is outside [" + std::to_string(lo) +
+                                  ", " + std::to_string(hi) + "]");
+    }
+  };
+  check("range_quad_per_m", range_quad_per_m, -0.05, 0.05);
+  check("range_z0_m", range_z0_m, 0.0, 10.0);
+  check("scale_error", scale_error, -0.1, 0.1);
+  check("radial_per_tan2", radial_per_tan2, -0.5, 0.5);
+}
+
+DepthBiasConfig DepthBiasFor(DepthBiasPreset preset) {
+  DepthBiasConfig b;
+  switch (preset) {
+    case DepthBiasPreset::kNone:
+      break;
+    case DepthBiasPreset::kKinect:
+      b.range_quad_per_m = 0.002;
+      b.radial_per_tan2 = 0.008;
+      break;
+    case DepthBiasPreset::kStrong:
+      b.range_quad_per_m = 0.004;
+      b.scale_error = 0.005;
+      b.radial_per_tan2 = 0.024;
+      break;
+  }
+  return b;
+}
+
+void RenderConfig::SetHorizontalFov(int width_px, int height_px, double hfov_deg) {
+  if (width_px <= 0 || height_px <= 0)
+    throw std::invalid_argument("RenderConfig: image size must be positive");
+  if (!(hfov_deg > 0.0 && hfov_deg < 180.0))
+    throw std::invalid_argument("RenderConfig: hfov_deg must be in (0, 180), got " +
+                                std::to_string(hfov_deg));
+  width = width_px;
+  height = height_px;
+  fx = fy = 0.5 * width_px / std::tan(0.5 * hfov_deg * M_PI / 180.0);
+  cx = 0.5 * (width_px - 1);
+  cy = 0.5 * (height_px - 1);
+}
+
 void RenderConfig::Validate() const {
   Camera().Validate();
   if (!(depth_scale > 0)) throw std::invalid_argument("RenderConfig: depth_scale must be > 0");
@@ -98,6 +144,7 @@ void RenderConfig::Validate() const {
     throw std::invalid_argument("RenderConfig: max_depth_m * depth_scale exceeds 16 bits");
   }
   noise.Validate();
+  depth_bias.Validate();
 }
 
 Renderer::~Renderer() = default;
@@ -396,6 +443,8 @@ RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera, uint64_t
   const float cos_full = static_cast<float>(std::cos(nz.grazing_full_deg * M_PI / 180.0));
   const float fb = static_cast<float>(c.fx * nz.baseline_m);
   const float lat = static_cast<float>(nz.lateral_sigma_px);
+  const DepthBiasConfig& bias = c.depth_bias;
+  const bool bias_on = bias.Any();
   for (int v = 0; v < H; ++v) {
     for (int u = 0; u < W; ++u) {
       const size_t idx = static_cast<size_t>(v) * W + u;
@@ -438,6 +487,7 @@ RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera, uint64_t
       const SurfaceData& sd = surfaces_[static_cast<size_t>(f.index)];
       if (sd.glass) continue;  // glass returns no depth
       double z = h.t;
+      if (bias_on) z += bias.BiasM(z, x, y);
       if (nz.enabled) {
         const uint64_t h2 = Hash64(h1);
         const float cos_inc =

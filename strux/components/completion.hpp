@@ -6,9 +6,9 @@
 /// although their plane is right. A pixel that no geometric plane claimed, that the segmentation
 /// labels with the component's class and whose back-projected point lies within
 /// sigma_factor * sigma(z) of the component's plane joins that component (the closest one in
-/// units of sigma(z) when several qualify). The sums of the added points are returned so the
-/// caller can refit the plane over the whole visible extent (refit_planes): a far wall's plane
-/// from a few verified cells is biased by centimetres to decimetres.
+/// units of sigma(z) when several qualify). RefitCompletedComponent then refits the plane over
+/// the whole visible extent (refit_planes): a far wall's plane from a few verified cells is
+/// biased by centimetres to decimetres.
 ///
 /// Then the free-top test: a wall bounds the room up to the ceiling, so above its top edge the
 /// image shows the ceiling (a concave junction: nearer than the wall plane continued upward) or
@@ -21,59 +21,69 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "strux/components/component.hpp"
 #include "strux/geometry/camera.hpp"
-#include "strux/geometry/depth_noise.hpp"
 #include "strux/geometry/image.hpp"
 #include "strux/geometry/plane.hpp"
+#include "strux/geometry/sensor.hpp"
 
 namespace strux::components {
 
-/// Configuration of CompleteComponents().
+/// Configuration of CompleteComponents() and RefitCompletedComponent(). Image sizes are angles
+/// of view (PinholeCamera::PixelsForAngle), so one scene at any resolution with the same field of
+/// view gets the same verdicts; the depth noise model and range come from the shared
+/// SensorConfig.
 struct CompletionConfig {
-  bool enabled = true;                    ///< Run the completion (needs a segmentation).
-  double sigma_factor = 3.0;              ///< Band half-width in units of the depth noise sigma(z).
-  double min_band_m = 0.01;               ///< Band half-width floor, metres.
-  double max_band_m = 0.15;               ///< Band half-width ceiling, metres.
-  double noise_sigma0_m = 0.0012;         ///< sigma(z) = s0 + s2 (z - z0)^2: s0, metres.
-  double noise_quadratic_per_m = 0.0019;  ///< s2, 1/metres.
-  double noise_z0_m = 0.4;                ///< z0, metres.
-  double max_depth_m = 8.0;               ///< Farther pixels are not completed, metres.
-  bool refit_planes = true;               ///< Refit the plane over inliers + added pixels.
-  double max_refit_angle_deg = 10.0;      ///< Keep the old plane if the refit turns more.
-  bool reject_free_top_walls = true;      ///< Run the free-top test on walls.
-  int top_gap_px = 6;                     ///< Most ambiguous pixels crossed above the top edge.
-  int max_walk_px = 24;                   ///< Longest walk up from the topmost pixel, pixels.
-  double top_margin_m = 0.15;             ///< "Behind": beyond the continued plane by this.
-  double max_free_top_fraction = 0.5;     ///< Reject when more of the decided columns are free.
-  int min_top_columns = 8;                ///< Columns that must be decided (else keep the wall).
-  double min_decided_fraction = 0.3;      ///< ... and this share of the columns it spans.
-  double max_roll_deg = 30.0;             ///< Test only when image up is within this of world up.
+  bool enabled = true;                 ///< Run the completion (needs a segmentation).
+  double sigma_factor = 3.0;           ///< Band half-width in units of the depth noise sigma(z).
+  double min_band_m = 0.01;            ///< Band half-width floor, metres.
+  double max_band_m = 0.15;            ///< Band half-width ceiling, metres.
+  bool refit_planes = true;            ///< Refit the plane over inliers + added pixels.
+  double max_refit_angle_deg = 10.0;   ///< Keep the old plane if the refit turns more.
+  int refit_irls_passes = 1;           ///< Robust passes of the refit (0 = one weighted fit).
+  double refit_cut_sigmas = 2.5;       ///< A robust pass drops points beyond this many sigma(z).
+  bool reject_free_top_walls = true;   ///< Run the free-top test on walls.
+  double top_gap_angle_deg = 0.6548;   ///< Most ambiguous pixels crossed above the top edge, as
+                                       ///< an angle of view, degrees (6 px at f 525).
+  double max_walk_angle_deg = 2.6174;  ///< Longest walk up from the topmost pixel, degrees (24 px
+                                       ///< at f 525).
+  double top_margin_m = 0.15;          ///< "Behind": beyond the continued plane by this.
+  double max_free_top_fraction = 0.5;  ///< Reject when more of the decided columns are free.
+  double min_top_width_deg = 1.7456;   ///< Decided columns must span this angle of view (columns
+                                       ///< x inlier stride; 8 columns of 2 px at f 525).
+  double min_decided_fraction = 0.3;   ///< ... and this share of the columns it spans.
+  double max_roll_deg = 30.0;          ///< Test only when image up is within this of world up.
 
-  /// The depth noise model of the three noise_* fields.
-  DepthNoiseModel depth_noise() const {
-    return {noise_sigma0_m, noise_quadratic_per_m, noise_z0_m};
-  }
+  /// Throws std::invalid_argument naming the first bad field.
   void Validate() const {
-    if (!(sigma_factor > 0.0 && min_band_m > 0.0 && max_band_m >= min_band_m))
-      throw std::invalid_argument(
-          "CompletionConfig: need sigma_factor > 0 and 0 < min_band_m <= max_band_m");
-    if (!(noise_sigma0_m > 0.0 && noise_quadratic_per_m >= 0.0 && max_depth_m > 0.0))
-      throw std::invalid_argument("CompletionConfig: noise model and max_depth_m must be > 0");
+    auto fail = [](const char* what) {
+      throw std::invalid_argument(std::string("CompletionConfig.") + what);
+    };
+    if (!(sigma_factor > 0.0)) fail("sigma_factor: must be > 0");
+    if (!(min_band_m > 0.0)) fail("min_band_m: must be > 0");
+    if (!(max_band_m >= min_band_m)) fail("max_band_m: must be >= min_band_m");
     if (!(max_refit_angle_deg > 0.0 && max_refit_angle_deg < 90.0))
-      throw std::invalid_argument("CompletionConfig: max_refit_angle_deg must be in (0, 90)");
-    if (!(top_gap_px >= 1 && max_walk_px >= 1 && top_margin_m > 0.0 &&
-          max_free_top_fraction > 0.0 && max_free_top_fraction <= 1.0 && min_top_columns >= 1 &&
-          min_decided_fraction >= 0.0 && min_decided_fraction <= 1.0 && max_roll_deg > 0.0 &&
-          max_roll_deg <= 90.0))
-      throw std::invalid_argument(
-          "CompletionConfig: free-top test needs gap and walk >= 1 px, margin > 0, fraction in (0, "
-          "1], "
-          "min columns >= 1, roll in (0, 90] deg");
+      fail("max_refit_angle_deg: must be in (0, 90)");
+    if (refit_irls_passes < 0) fail("refit_irls_passes: must be >= 0");
+    if (!(refit_cut_sigmas > 0.0)) fail("refit_cut_sigmas: must be > 0");
+    if (!(top_gap_angle_deg > 0.0 && top_gap_angle_deg < 45.0))
+      fail("top_gap_angle_deg: must be in (0, 45)");
+    if (!(max_walk_angle_deg > 0.0 && max_walk_angle_deg < 45.0))
+      fail("max_walk_angle_deg: must be in (0, 45)");
+    if (!(top_margin_m > 0.0)) fail("top_margin_m: must be > 0");
+    if (!(max_free_top_fraction > 0.0 && max_free_top_fraction <= 1.0))
+      fail("max_free_top_fraction: must be in (0, 1]");
+    if (!(min_top_width_deg > 0.0 && min_top_width_deg < 90.0))
+      fail("min_top_width_deg: must be in (0, 90)");
+    if (!(min_decided_fraction >= 0.0 && min_decided_fraction <= 1.0))
+      fail("min_decided_fraction: must be in [0, 1]");
+    if (!(max_roll_deg > 0.0 && max_roll_deg <= 90.0)) fail("max_roll_deg: must be in (0, 90]");
   }
   template <class Self, class V>
   static void VisitFields(Self& self, V& v) {
@@ -81,18 +91,16 @@ struct CompletionConfig {
     v("sigma_factor", self.sigma_factor);
     v("min_band_m", self.min_band_m);
     v("max_band_m", self.max_band_m);
-    v("noise_sigma0_m", self.noise_sigma0_m);
-    v("noise_quadratic_per_m", self.noise_quadratic_per_m);
-    v("noise_z0_m", self.noise_z0_m);
-    v("max_depth_m", self.max_depth_m);
     v("refit_planes", self.refit_planes);
     v("max_refit_angle_deg", self.max_refit_angle_deg);
+    v("refit_irls_passes", self.refit_irls_passes);
+    v("refit_cut_sigmas", self.refit_cut_sigmas);
     v("reject_free_top_walls", self.reject_free_top_walls);
-    v("top_gap_px", self.top_gap_px);
-    v("max_walk_px", self.max_walk_px);
+    v("top_gap_angle_deg", self.top_gap_angle_deg);
+    v("max_walk_angle_deg", self.max_walk_angle_deg);
     v("top_margin_m", self.top_margin_m);
     v("max_free_top_fraction", self.max_free_top_fraction);
-    v("min_top_columns", self.min_top_columns);
+    v("min_top_width_deg", self.min_top_width_deg);
     v("min_decided_fraction", self.min_decided_fraction);
     v("max_roll_deg", self.max_roll_deg);
   }
@@ -116,17 +124,36 @@ struct CompletionResult {
 
 /// Completes `components` (built on `planes`) with the pixels of `class_image` (SemanticClass per
 /// pixel, the size of `depth`, else std::invalid_argument) that carry the component's label,
-/// have a valid depth in (0, max_depth_m] and lie within the noise band of the component's
+/// have a depth in the sensor's range and lie within the noise band of the component's
 /// camera-frame plane. Pixels are visited on the grid of step `stride_px` (>= 1) starting at
 /// (0, 0), the grid the detector's inliers lie on. An empty class image gives empty lists (no
 /// completion; the free-top test still runs). `up_cam` is the unit up vector in the camera frame
-/// (the free-top test needs image up close to it, see max_roll_deg).
+/// (the free-top test needs image up close to it, see max_roll_deg). `sensor` gives sigma(z) and
+/// the depth range.
 /// Preconditions: config validated by the caller; plane indices of the components are valid.
 CompletionResult CompleteComponents(const std::vector<DetectedPlane>& planes,
                                     const std::vector<Component>& components,
                                     const Image<uint8_t>& class_image, const DepthImage& depth,
                                     const PinholeCamera& camera, int stride_px,
-                                    const Eigen::Vector3d& up_cam, const CompletionConfig& config);
+                                    const Eigen::Vector3d& up_cam, const SensorConfig& sensor,
+                                    const CompletionConfig& config);
+
+/// A component's plane refitted over its whole visible extent.
+struct ComponentRefit {
+  Plane plane_cam;                                         ///< Canonical camera-frame plane.
+  Eigen::Vector3d centroid_cam = Eigen::Vector3d::Zero();  ///< Mean of the points, metres.
+};
+
+/// The completion refit (refit_planes): the maximum-likelihood plane (RefitWeighted, every point
+/// weighted by 1 / sigma(z)^2, refit_irls_passes robust passes cutting at refit_cut_sigmas
+/// sigma(z)) of the inlier pixels of the component's planes and its completed pixels (row-major
+/// indices into `depth`, back-projected with `camera`): a far wall's plane from a few verified
+/// cells is biased by centimetres to decimetres. std::nullopt when refit_planes is off, fewer
+/// than 3 pixels were completed, or the refit turns the normal by more than
+/// max_refit_angle_deg (keep the old plane).
+std::optional<ComponentRefit> RefitCompletedComponent(
+    const std::vector<DetectedPlane>& planes, const Component& component, const DepthImage& depth,
+    const PinholeCamera& camera, const SensorConfig& sensor, const CompletionConfig& config);
 
 }  // namespace strux::components
 

@@ -28,7 +28,7 @@ enum class RejectReason {
   kAboveFloor,            ///< Horizontal, but more than a step above the floor (table, bed).
   kWallNotVertical,       ///< A wall whose normal is not horizontal within tolerance.
   kWallNotPerpendicular,  ///< A wall not perpendicular to this frame's floor.
-  kTooSmall,              ///< Fewer inliers than the validation minimum.
+  kTooSmall,              ///< Plane extent below the validation minimum area.
   kWallFreeTop,           ///< A "wall" whose top edge occludes something behind it (a cabinet
                           ///< front, a partition): walls reach the ceiling (completion.hpp).
   kWallFreeTopSeen,       ///< A "wall" whose top is out of view, on a surface seen with a free

@@ -26,7 +26,9 @@ struct FusionConfig {
   double angle_scale_deg = 10.0;    ///< Angle at which the angle factor is exp(-1/2).
   double offset_scale_m = 0.10;     ///< Offset at which the offset factor is exp(-1/2).
   double min_score = 0.25;          ///< Least score (overlap x angle x offset factors) to match.
-  int max_overlap_samples = 4000;   ///< Inliers sampled per plane to measure the overlap.
+  int max_overlap_samples = 4000;   ///< Inliers sampled per plane to measure the overlap (a
+                                    ///< cost bound: the overlap is a fraction, so the gates
+                                    ///< do not depend on the resolution).
   bool accept_fragments = false;    ///< Also validate further geometric pieces that match an
                                     ///< already assigned semantic plane (one-to-many).
 

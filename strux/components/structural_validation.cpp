@@ -131,7 +131,7 @@ ValidationResult StructuralValidator::Validate(const std::vector<DetectedPlane>&
       reject(c, RejectReason::kNotBuildingClass);
       continue;
     }
-    if (static_cast<int>(p.inlier_pixels.size()) < config_.min_inliers) {
+    if (p.extent_m.x() * p.extent_m.y() < config_.min_area_m2) {  // metric: any resolution
       reject(c, RejectReason::kTooSmall);
       continue;
     }

@@ -26,7 +26,8 @@ struct ValidationConfig {
   double min_floor_below_camera_m = 0.2;  ///< A floor lies at least this far below the camera.
   double camera_height_m = 0.0;           ///< Known camera height above the floor, metres (0: use
                                           ///< the lowest floor seen instead).
-  int min_inliers = 0;                    ///< Fewest inlier pixels of a component.
+  double min_area_m2 = 0.0;               ///< Smallest plane extent (major x minor side) of a
+                                          ///< component, m^2 (0 = any size).
   bool merge_coplanar_floors = true;      ///< Floor pieces of one plane (split by furniture)
                                           ///< become one component.
   bool merge_coplanar_walls = false;      ///< Same for walls (off: a door splits wall components).
@@ -47,7 +48,8 @@ struct ValidationConfig {
       throw std::invalid_argument("ValidationConfig: heights must be >= 0 (step > 0)");
     if (!(merge_angle_deg > 0.0 && merge_offset_m > 0.0))
       throw std::invalid_argument("ValidationConfig: merge tolerances must be > 0");
-    if (min_inliers < 0) throw std::invalid_argument("ValidationConfig: min_inliers must be >= 0");
+    if (!(min_area_m2 >= 0.0))
+      throw std::invalid_argument("ValidationConfig.min_area_m2: must be >= 0");
   }
   template <class Self, class V>
   static void VisitFields(Self& self, V& v) {
@@ -57,7 +59,7 @@ struct ValidationConfig {
     v("step_height_m", self.step_height_m);
     v("min_floor_below_camera_m", self.min_floor_below_camera_m);
     v("camera_height_m", self.camera_height_m);
-    v("min_inliers", self.min_inliers);
+    v("min_area_m2", self.min_area_m2);
     v("merge_coplanar_floors", self.merge_coplanar_floors);
     v("merge_coplanar_walls", self.merge_coplanar_walls);
     v("merge_angle_deg", self.merge_angle_deg);

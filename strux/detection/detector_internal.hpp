@@ -3,39 +3,17 @@
 /// Private to strux::detection: the two method implementations and their scratch buffers.
 /// Not installed, not included outside strux/detection/*.cpp.
 
+#include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
+#include "strux/detection/organized_steps.hpp"
 #include "strux/detection/plane_detector.hpp"
+#include "strux/geometry/random.hpp"
+#include "strux/geometry/sensor.hpp"
 
 namespace strux::detection::internal {
-
-/// Per-cell running sums of the organized method, float SoA-free struct (10 floats).
-struct CellSums {
-  float n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz;
-};
-
-/// Reusable buffers of the organized method (sized on first use, kept between frames).
-struct OrganizedScratch {
-  std::vector<float> x_of_col;        ///< (u - cx) / fx per sampled column.
-  std::vector<float> z;               ///< Depth of each sampled pixel (0 = invalid), sampled grid.
-  std::vector<CellSums> sums;         ///< Per cell sums.
-  std::vector<int32_t> label;         ///< Region of each cell (-1 none).
-  std::vector<uint8_t> planar;        ///< Cell passed the planarity test.
-  std::vector<uint8_t> seeded;        ///< Cell already used as a seed.
-  std::vector<float> cell_normal;     ///< 3 per cell.
-  std::vector<float> cell_mean;       ///< 3 per cell.
-  std::vector<float> cell_cov;        ///< 6 per cell (xx, xy, xz, yy, yz, zz).
-  std::vector<float> cell_mse;        ///< Own-fit mean squared residual per cell, m^2.
-  std::vector<float> cell_sigma;      ///< sigma(z) at the cell's mean depth, metres.
-  std::vector<float> smooth_normal;   ///< 3 per cell: 3x3-neighbourhood normal.
-  std::vector<float> seed_score;      ///< Seed priority (lower first).
-  std::vector<int32_t> order;         ///< Planar cells sorted by seed score.
-  std::vector<uint64_t> sort_keys;    ///< (score bits, cell) keys for sorting `order`.
-  std::vector<int32_t> queue;         ///< BFS queue of cells.
-  std::vector<uint8_t> refined;       ///< Cell went through pixel-level refinement.
-  std::vector<int32_t> pixel_region;  ///< Region of each refined sampled pixel (-1 none).
-};
 
 /// Reusable buffers of the RANSAC method.
 struct RansacScratch {
@@ -60,11 +38,86 @@ struct RansacScratch {
 /// Organized cell-grid detector (see plane_detector.hpp). Returns unsorted planes.
 std::vector<DetectedPlane> DetectOrganized(const DepthImage& depth, const PinholeCamera& camera,
                                            const PreprocessConfig& pre, const OrganizedConfig& cfg,
-                                           OrganizedScratch& scratch);
+                                           const SensorConfig& sensor, OrganizedScratch& scratch);
 
-/// The paper's multi-plane RANSAC (see plane_detector.hpp). Returns unsorted planes.
+/// The paper's multi-plane RANSAC (see plane_detector.hpp): SamplePoints, then per plane
+/// FindBestHypothesis, RefineAndCollect, SplitConnected, FitPlane and EmitPlane. Returns unsorted
+/// planes.
 std::vector<DetectedPlane> DetectRansac(const DepthImage& depth, const PinholeCamera& camera,
                                         const PreprocessConfig& pre, const RansacConfig& cfg,
-                                        RansacScratch& scratch);
+                                        const SensorConfig& sensor, RansacScratch& scratch);
+
+// ---- The steps of DetectRansac (ransac.cpp), declared for the unit tests. ----
+
+/// The sampled image grid of the RANSAC method (every stride-th pixel), padded by `pad` empty
+/// cells on every side so that neighbour lookups are fixed index offsets without bounds checks.
+struct RansacGrid {
+  int width = 0;   ///< Sampled columns.
+  int height = 0;  ///< Sampled rows.
+  int pad = 0;     ///< Empty cells on every side (the connectivity radius).
+  /// Columns of the padded grid.
+  int padded_width() const { return width + 2 * pad; }
+};
+
+/// A RANSAC plane hypothesis n . p + d = 0 (float, as the point buffers) and its support.
+struct RansacHypothesis {
+  Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();  ///< Unit normal, camera frame.
+  float d = 0.0f;                                     ///< Offset, metres.
+  int subset_inliers = 0;  ///< Points of the scoring subset within the inlier threshold.
+  int subset_size = 0;     ///< Points in the scoring subset.
+};
+
+/// Connected pieces of one plane's inliers (SplitConnected).
+struct ConnectedPieces {
+  std::vector<std::vector<int32_t>> kept;  ///< Pieces of >= min_inliers points, inlier order.
+  std::vector<int32_t> fragments;          ///< Points of the smaller pieces, inlier order.
+};
+
+/// Step 1, the paper's P_d and P_f: stride down-sampling, distance filtration to the sensor's
+/// range (depth z, or |p| with pre.euclidean_range), back-projection and the optional voxel grid
+/// (first point of every occupied voxel). Fills the point buffers of `s` and puts every point in
+/// the pool of unassigned points. `pad` is the padding of the returned grid.
+RansacGrid SamplePoints(const DepthImage& depth, const PinholeCamera& camera,
+                        const PreprocessConfig& pre, const SensorConfig& sensor, int pad,
+                        RansacScratch& s);
+
+/// RANSAC's iteration count k = log(1 - p) / log(1 - w^3) (rounded up) for `log_fail` =
+/// log(1 - p) and inlier ratio w: enough 3-point draws to hit one all-inlier sample with
+/// probability p. 0 for w >= 1; the largest long for w <= 0.
+long RequiredIterations(double inlier_ratio, double log_fail);
+
+/// Step 2: the best plane through 3 unassigned points (locally sampled when
+/// cfg.local_sampling_radius > 0), scored on a random subset of the pool, with the adaptive
+/// iteration count. std::nullopt when the pool is smaller than cfg.min_inliers or when the best
+/// plane, scaled from the subset to the pool, has fewer than half of cfg.min_inliers points (the
+/// largest plane left is too small).
+std::optional<RansacHypothesis> FindBestHypothesis(const RansacConfig& cfg, const RansacGrid& grid,
+                                                   Rng& rng, RansacScratch& s);
+
+/// Step 3: the pool points within cfg.distance_threshold_m of `h` into s.inliers, then up to
+/// cfg.max_refits times a least-squares refit on them and the pool points within the threshold
+/// of the refitted plane (s.inliers, in point order = row-major pixel order), until the inlier
+/// set stops growing. Returns the last refitted plane (`h` itself when the first inlier set
+/// cannot be fitted).
+Plane RefineAndCollect(const RansacHypothesis& h, const RansacConfig& cfg, RansacScratch& s);
+
+/// Step 4: splits s.inliers (all marked s.stamp[i] == round) into pieces connected on the sampled
+/// grid (neighbours within cfg.connectivity_radius grid steps and cfg.connectivity_max_gap_m in
+/// 3D).
+ConnectedPieces SplitConnected(const RansacConfig& cfg, const RansacGrid& grid, int round,
+                               RansacScratch& s);
+
+/// Step 5a: the plane of `points` (indices into the point buffers): least squares, then with
+/// cfg.weighted_refit the maximum-likelihood plane under the sensor's noise (RefitWeighted:
+/// weights 1 / sigma(z)^2, cfg.refit_irls_passes robust passes cutting at cfg.refit_sigma_factor
+/// sigma(z)). std::nullopt for fewer than 3 points.
+std::optional<Plane> FitPlane(const std::vector<int32_t>& points, const RansacConfig& cfg,
+                              const SensorConfig& sensor, const RansacScratch& s);
+
+/// Step 5b: the reported plane of points `members` on `plane` (FitPlane of the piece, or of all
+/// inliers of its round with cfg.pieces_share_plane): inliers, stats, centroid and extent of the
+/// members, RMSE against `plane`. std::nullopt for fewer than 3 points.
+std::optional<DetectedPlane> EmitPlane(const std::vector<int32_t>& members, const Plane& plane,
+                                       const RansacScratch& s);
 
 }  // namespace strux::detection::internal

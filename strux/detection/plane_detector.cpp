@@ -24,23 +24,19 @@ bool Finite(double x) { return std::isfinite(x); }
 
 void PreprocessConfig::Validate() const {
   Require(stride_px >= 1 && stride_px <= 64, "preprocess.stride_px", "must be in [1, 64]");
+  Require(Finite(sample_angle_deg) && sample_angle_deg > 0.0 && sample_angle_deg <= 5.0,
+          "preprocess.sample_angle_deg", "must be in (0, 5] degrees");
   Require(Finite(voxel_size_m) && voxel_size_m >= 0.0, "preprocess.voxel_size_m",
           "must be >= 0 (0 = off)");
-  Require(Finite(min_depth_m) && min_depth_m >= 0.0, "preprocess.min_depth_m", "must be >= 0");
-  Require(Finite(max_depth_m) && max_depth_m > min_depth_m, "preprocess.max_depth_m",
-          "must be finite and > min_depth_m");
 }
 
 void OrganizedConfig::Validate() const {
-  Require(cell_size_px >= 2 && cell_size_px <= 256, "organized.cell_size_px",
-          "must be in [2, 256]");
+  Require(cell_size_samples >= 2 && cell_size_samples <= 64, "organized.cell_size_samples",
+          "must be in [2, 64]");
   Require(Finite(min_valid_fraction) && min_valid_fraction > 0.0 && min_valid_fraction <= 1.0,
           "organized.min_valid_fraction", "must be in (0, 1]");
   Require(Finite(planarity_sigma_factor) && planarity_sigma_factor > 0.0,
           "organized.planarity_sigma_factor", "must be > 0");
-  Require(Finite(noise_a_m) && noise_a_m > 0.0, "organized.noise_a_m", "must be > 0");
-  Require(Finite(noise_b_per_m) && noise_b_per_m >= 0.0, "organized.noise_b_per_m", "must be >= 0");
-  Require(Finite(noise_z0_m), "organized.noise_z0_m", "must be finite");
   Require(Finite(merge_angle_deg) && merge_angle_deg > 0.0 && merge_angle_deg < 90.0,
           "organized.merge_angle_deg", "must be in (0, 90)");
   Require(Finite(merge_offset_m) && merge_offset_m >= 0.0, "organized.merge_offset_m",
@@ -53,6 +49,8 @@ void OrganizedConfig::Validate() const {
           "organized.region_merge_angle_deg", "must be in [0, 90)");
   Require(Finite(region_merge_offset_m) && region_merge_offset_m >= 0.0,
           "organized.region_merge_offset_m", "must be >= 0");
+  Require(Finite(region_merge_sigma_factor) && region_merge_sigma_factor >= 0.0,
+          "organized.region_merge_sigma_factor", "must be >= 0");
   Require(Finite(refine_sigma_factor) && refine_sigma_factor > 0.0, "organized.refine_sigma_factor",
           "must be > 0");
   Require(Finite(complete_sigma_factor) && complete_sigma_factor > 0.0,
@@ -62,7 +60,8 @@ void OrganizedConfig::Validate() const {
   Require(Finite(refit_sigma_factor) && refit_sigma_factor > 0.0, "organized.refit_sigma_factor",
           "must be > 0");
   Require(min_region_cells >= 1, "organized.min_region_cells", "must be >= 1");
-  Require(min_inliers >= 3, "organized.min_inliers", "must be >= 3");
+  Require(Finite(min_plane_area_deg2) && min_plane_area_deg2 > 0.0 && min_plane_area_deg2 < 10000.0,
+          "organized.min_plane_area_deg2", "must be in (0, 10000) square degrees");
 }
 
 void RansacConfig::Validate() const {
@@ -80,9 +79,11 @@ void RansacConfig::Validate() const {
           "must be in [1, 8]");
   Require(Finite(connectivity_max_gap_m) && connectivity_max_gap_m > 0.0,
           "ransac.connectivity_max_gap_m", "must be > 0");
-  Require(Finite(noise_a_m) && noise_a_m > 0.0, "ransac.noise_a_m", "must be > 0");
-  Require(Finite(noise_b_per_m) && noise_b_per_m >= 0.0, "ransac.noise_b_per_m", "must be >= 0");
-  Require(Finite(noise_z0_m), "ransac.noise_z0_m", "must be finite");
+  Require(max_refits >= 1 && max_refits <= 20, "ransac.max_refits", "must be in [1, 20]");
+  Require(refit_irls_passes >= 0 && refit_irls_passes <= 10, "ransac.refit_irls_passes",
+          "must be in [0, 10]");
+  Require(Finite(refit_sigma_factor) && refit_sigma_factor > 0.0, "ransac.refit_sigma_factor",
+          "must be > 0");
 }
 
 void PlaneDetectorConfig::Validate() const {
@@ -90,13 +91,6 @@ void PlaneDetectorConfig::Validate() const {
   preprocess.Validate();
   organized.Validate();
   ransac.Validate();
-  if (method == Method::kOrganized) {
-    Require(organized.cell_size_px % preprocess.stride_px == 0, "organized.cell_size_px",
-            "must be a multiple of preprocess.stride_px (" + std::to_string(preprocess.stride_px) +
-                ")");
-    Require(organized.cell_size_px / preprocess.stride_px >= 2, "organized.cell_size_px",
-            "must hold at least 2x2 sampled pixels");
-  }
 }
 
 struct PlaneDetector::Scratch {
@@ -104,17 +98,19 @@ struct PlaneDetector::Scratch {
   internal::RansacScratch ransac;
 };
 
-PlaneDetector::PlaneDetector(const PlaneDetectorConfig& config)
-    : config_(config), scratch_(std::make_unique<Scratch>()) {
+PlaneDetector::PlaneDetector(const PlaneDetectorConfig& config, const SensorConfig& sensor)
+    : config_(config), sensor_(sensor), scratch_(std::make_unique<Scratch>()) {
   config_.Validate();
+  sensor_.Validate();
 }
 
 PlaneDetector::~PlaneDetector() = default;
 PlaneDetector::PlaneDetector(const PlaneDetector& other)
-    : config_(other.config_), scratch_(std::make_unique<Scratch>()) {}
+    : config_(other.config_), sensor_(other.sensor_), scratch_(std::make_unique<Scratch>()) {}
 PlaneDetector& PlaneDetector::operator=(const PlaneDetector& other) {
   if (this != &other) {
     config_ = other.config_;
+    sensor_ = other.sensor_;
     scratch_ = std::make_unique<Scratch>();
   }
   return *this;
@@ -141,12 +137,15 @@ PlaneDetectionResult PlaneDetector::Detect(const DepthImage& depth, const Pinhol
   PlaneDetectionResult result;
   result.width = depth.width();
   result.height = depth.height();
+  result.stride_px = config_.method == Method::kOrganized
+                         ? camera.PixelsForAngle(config_.preprocess.sample_angle_deg)
+                         : config_.preprocess.stride_px;
   if (depth.empty()) return result;
   result.planes = config_.method == Method::kOrganized
                       ? internal::DetectOrganized(depth, camera, config_.preprocess,
-                                                  config_.organized, scratch_->organized)
+                                                  config_.organized, sensor_, scratch_->organized)
                       : internal::DetectRansac(depth, camera, config_.preprocess, config_.ransac,
-                                               scratch_->ransac);
+                                               sensor_, scratch_->ransac);
   // Largest first; ties broken by offset so the order is deterministic.
   std::stable_sort(result.planes.begin(), result.planes.end(),
                    [](const DetectedPlane& a, const DetectedPlane& b) {

@@ -12,9 +12,9 @@
 
 #include "strux/geometry/camera.hpp"
 #include "strux/geometry/config.hpp"
-#include "strux/geometry/depth_noise.hpp"
 #include "strux/geometry/image.hpp"
 #include "strux/geometry/plane.hpp"
+#include "strux/geometry/sensor.hpp"
 
 namespace strux::detection {
 
@@ -29,49 +29,47 @@ struct PlaneDetectionResult {
   std::vector<DetectedPlane> planes;  ///< Canonical camera-frame planes, largest first.
   int width = 0;                      ///< Depth image width (inlier indices refer to it).
   int height = 0;                     ///< Depth image height.
+  int stride_px = 1;                  ///< Inliers lie on the grid of every stride_px-th pixel
+                                      ///< in u and v (from the sampling angle and the camera).
 };
 
 /// Paper's two-stage preprocessing: down-sampling, then distance filtration
-/// (theta_min <= range <= theta_max). Shared by both methods.
+/// (theta_min <= range <= theta_max: SensorConfig::min_depth_m, max_depth_m). Shared by both
+/// methods.
 struct PreprocessConfig {
-  /// Down-sampling: keep every stride_px-th pixel in u and v (1 = every pixel).
+  /// Down-sampling: keep every stride_px-th pixel in u and v (1 = every pixel). RANSAC only;
+  /// the organized method samples by angle (sample_angle_deg).
   int stride_px = 2;
+  /// Down-sampling by angle: samples are this many degrees of view apart at the principal point
+  /// (the stride in pixels is f tan(angle), rounded; 0.2183 deg = 2 px at f = 525 px). The same
+  /// scene at any resolution with the same field of view gives the same sample grid.
+  double sample_angle_deg = 0.2183;
   /// RANSAC only: voxel-grid down-sampling after the stride, voxel edge in metres (0 = off).
   double voxel_size_m = 0.0;
-  /// Distance filtration: points closer than this are dropped, metres.
-  double min_depth_m = 0.3;
-  /// Distance filtration: points farther than this are dropped, metres.
-  double max_depth_m = 6.0;
-  /// Filter on the Euclidean range |p| (the paper's wording) instead of the depth z.
+  /// Distance filtration on the Euclidean range |p| (the paper's wording) instead of the depth
+  /// z; the range itself is SensorConfig::min_depth_m .. max_depth_m.
   bool euclidean_range = false;
 
-  /// Throws std::invalid_argument for a non-positive stride, negative voxel or a bad range.
+  /// Throws std::invalid_argument for a non-positive stride or a negative voxel.
   void Validate() const;
   template <class Self, class V>
   static void VisitFields(Self& self, V& v) {
     v("stride_px", self.stride_px);
+    v("sample_angle_deg", self.sample_angle_deg);
     v("voxel_size_m", self.voxel_size_m);
-    v("min_depth_m", self.min_depth_m);
-    v("max_depth_m", self.max_depth_m);
     v("euclidean_range", self.euclidean_range);
   }
 };
 
-/// Organized (cell-grid) method. Depth noise model sigma(z) = noise_a_m + noise_b_per_m *
-/// (z - noise_z0_m)^2 (Kinect axial noise), used by every depth-dependent tolerance below.
+/// Organized (cell-grid) method. Every depth-dependent tolerance below is a multiple of the
+/// sensor's sigma(z) (SensorConfig::depth_noise).
 struct OrganizedConfig {
-  /// Cell edge on the full-resolution depth grid, pixels.
-  int cell_size_px = 10;
+  /// Cell edge on the sampled grid, samples (5 samples = 1.09 deg at the default sampling).
+  int cell_size_samples = 5;
   /// A cell is a planarity candidate only when this fraction of its sampled pixels is valid.
   double min_valid_fraction = 0.5;
   /// Planarity test: the cell's RMS residual to its own fit must be below factor * sigma(z).
   double planarity_sigma_factor = 2.0;
-  /// Constant term of sigma(z), metres.
-  double noise_a_m = 0.0012;
-  /// Quadratic term of sigma(z), 1/metres.
-  double noise_b_per_m = 0.0019;
-  /// Depth where sigma(z) is minimal, metres.
-  double noise_z0_m = 0.4;
   /// Use the 3x3-neighbourhood fit of planar cells as a cell's normal for seeding and the angle
   /// test (far cells hold few, quantized points).
   bool smooth_normals = false;
@@ -89,6 +87,9 @@ struct OrganizedConfig {
   double region_merge_angle_deg = 8.0;
   /// Region merging: maximum centroid-to-other-plane distance of two same-plane regions, metres.
   double region_merge_offset_m = 0.04;
+  /// Region merging: depth-noise multiple added to region_merge_offset_m, at each centroid's
+  /// depth (far pieces of one plane disagree by more than a fixed distance).
+  double region_merge_sigma_factor = 0.5;
   /// Region merging: also merge same-plane regions separated only by occluders in front of the
   /// plane (e.g. the floor seen on both sides of a chair).
   bool region_merge_occluded = true;
@@ -111,22 +112,17 @@ struct OrganizedConfig {
   double refit_sigma_factor = 2.5;
   /// Regions with fewer planar cells than this are dropped before refinement.
   int min_region_cells = 3;
-  /// A reported plane has at least this many inlier points (sampled pixels, so it scales with
-  /// 1 / stride_px^2).
-  int min_inliers = 400;
+  /// A reported plane covers at least this solid angle, square degrees of view at the principal
+  /// point (converted to samples per frame; 15.35 deg^2 = 400 samples at f = 585 px).
+  double min_plane_area_deg2 = 15.35;
 
-  /// The depth noise model of the three noise_* fields.
-  DepthNoiseModel depth_noise() const { return {noise_a_m, noise_b_per_m, noise_z0_m}; }
   /// Throws std::invalid_argument for a value outside its meaningful range.
   void Validate() const;
   template <class Self, class V>
   static void VisitFields(Self& self, V& v) {
-    v("cell_size_px", self.cell_size_px);
+    v("cell_size_samples", self.cell_size_samples);
     v("min_valid_fraction", self.min_valid_fraction);
     v("planarity_sigma_factor", self.planarity_sigma_factor);
-    v("noise_a_m", self.noise_a_m);
-    v("noise_b_per_m", self.noise_b_per_m);
-    v("noise_z0_m", self.noise_z0_m);
     v("smooth_normals", self.smooth_normals);
     v("merge_angle_deg", self.merge_angle_deg);
     v("merge_offset_m", self.merge_offset_m);
@@ -134,6 +130,7 @@ struct OrganizedConfig {
     v("regrow", self.regrow);
     v("region_merge_angle_deg", self.region_merge_angle_deg);
     v("region_merge_offset_m", self.region_merge_offset_m);
+    v("region_merge_sigma_factor", self.region_merge_sigma_factor);
     v("region_merge_occluded", self.region_merge_occluded);
     v("refine_boundaries", self.refine_boundaries);
     v("refine_sigma_factor", self.refine_sigma_factor);
@@ -143,7 +140,7 @@ struct OrganizedConfig {
     v("refit_irls_passes", self.refit_irls_passes);
     v("refit_sigma_factor", self.refit_sigma_factor);
     v("min_region_cells", self.min_region_cells);
-    v("min_inliers", self.min_inliers);
+    v("min_plane_area_deg2", self.min_plane_area_deg2);
   }
 };
 
@@ -168,25 +165,32 @@ struct RansacConfig {
   bool split_connected = true;
   /// Connectivity: inliers of pieces below min_inliers return to the pool for later planes.
   bool return_fragments = true;
+  /// Connectivity: report every piece on the plane refitted to all inliers of its round instead
+  /// of on its own fit: the wider support steadies small far pieces (a floor seen between
+  /// furniture: 45.4 vs 41.4 of 50 redkitchen floors, mean of 12 seeds) and voxel-thinned
+  /// clouds, whose pieces are mostly fragments.
+  bool pieces_share_plane = true;
   /// Connectivity: neighbours on the sampled grid within this many grid steps are adjacent.
   int connectivity_radius = 1;
   /// Connectivity: adjacent inliers farther apart than this in 3D are not connected, metres.
   double connectivity_max_gap_m = 0.10;
+  /// Least-squares refits per plane, each followed by recollecting the inliers of the refitted
+  /// plane; stops early once the inlier set no longer grows. One refit stays tilted toward the
+  /// hypothesis (the threshold truncates the noise on its side); 3 converge, more gain nothing
+  /// on the redkitchen frames.
+  int max_refits = 3;
   /// Seed of the deterministic random generator (same seed and input -> same planes).
   int seed = 42;
   /// Final fit of every reported plane weighted by 1 / sigma(z)^2 (maximum likelihood under the
-  /// depth noise model below) instead of equally; inliers and stats stay unweighted.
+  /// sensor's depth noise model) instead of equally; inliers and stats stay unweighted.
   bool weighted_refit = true;
-  /// Constant term of the depth noise sigma(z) = noise_a_m + noise_b_per_m (z - noise_z0_m)^2,
-  /// metres (same Kinect model as OrganizedConfig).
-  double noise_a_m = 0.0012;
-  /// Quadratic term of sigma(z), 1/metres.
-  double noise_b_per_m = 0.0019;
-  /// Depth where sigma(z) is minimal, metres.
-  double noise_z0_m = 0.4;
+  /// Final fit: robust reweighting passes after the weighted fit (0 = none), each dropping the
+  /// points beyond refit_sigma_factor * sigma(z) of the previous fit (the strips of crossing
+  /// surfaces that the inlier band catches, e.g. the top of a table's sides).
+  int refit_irls_passes = 1;
+  /// Final fit: noise multiple of the robust reweighting's point-to-plane cut.
+  double refit_sigma_factor = 2.5;
 
-  /// The depth noise model of the three noise_* fields.
-  DepthNoiseModel depth_noise() const { return {noise_a_m, noise_b_per_m, noise_z0_m}; }
   /// Throws std::invalid_argument for a value outside its meaningful range.
   void Validate() const;
   template <class Self, class V>
@@ -200,13 +204,14 @@ struct RansacConfig {
     v("local_sampling_radius", self.local_sampling_radius);
     v("split_connected", self.split_connected);
     v("return_fragments", self.return_fragments);
+    v("pieces_share_plane", self.pieces_share_plane);
     v("connectivity_radius", self.connectivity_radius);
     v("connectivity_max_gap_m", self.connectivity_max_gap_m);
+    v("max_refits", self.max_refits);
     v("seed", self.seed);
     v("weighted_refit", self.weighted_refit);
-    v("noise_a_m", self.noise_a_m);
-    v("noise_b_per_m", self.noise_b_per_m);
-    v("noise_z0_m", self.noise_z0_m);
+    v("refit_irls_passes", self.refit_irls_passes);
+    v("refit_sigma_factor", self.refit_sigma_factor);
   }
 };
 
@@ -236,8 +241,9 @@ struct PlaneDetectorConfig {
 /// calls, so use one instance per thread.
 class PlaneDetector {
  public:
-  /// Validates `config` (throws std::invalid_argument).
-  explicit PlaneDetector(const PlaneDetectorConfig& config = {});
+  /// Validates `config` and `sensor` (throws std::invalid_argument naming the field). `sensor`
+  /// gives the depth range of the distance filtration and sigma(z) of every noise tolerance.
+  explicit PlaneDetector(const PlaneDetectorConfig& config = {}, const SensorConfig& sensor = {});
   ~PlaneDetector();
   PlaneDetector(const PlaneDetector& other);
   PlaneDetector& operator=(const PlaneDetector& other);
@@ -252,10 +258,13 @@ class PlaneDetector {
 
   /// The validated configuration.
   const PlaneDetectorConfig& config() const { return config_; }
+  /// The validated sensor (noise model and depth range).
+  const SensorConfig& sensor() const { return sensor_; }
 
  private:
   struct Scratch;
   PlaneDetectorConfig config_;
+  SensorConfig sensor_;
   std::unique_ptr<Scratch> scratch_;
 };
 

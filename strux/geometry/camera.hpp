@@ -35,6 +35,15 @@ struct PinholeCamera {
   Eigen::Vector2d Project(const Eigen::Vector3d& p_cam) const {
     return {fx * p_cam.x() / p_cam.z() + cx, fy * p_cam.y() / p_cam.z() + cy};
   }
+  /// Pixels spanned by `angle_deg` (> 0) of view at the principal point: max(1, round(f
+  /// tan(angle))) with f the mean of |fx| and |fy|. Stages state image sizes (strides, cells,
+  /// walk lengths) as angles and convert them here, so that one scene seen at 640x480 and at
+  /// 1280x960 with the same field of view gives the same sample grid and the same results.
+  int PixelsForAngle(double angle_deg) const {
+    const double f = 0.5 * (std::abs(fx) + std::abs(fy));
+    const double px = f * std::tan(angle_deg * M_PI / 180.0);
+    return px < 1.5 ? 1 : static_cast<int>(std::lround(px));
+  }
   /// Returns these intrinsics for an image resized to `new_width` x `new_height`.
   PinholeCamera Scaled(int new_width, int new_height) const {
     const double sx = static_cast<double>(new_width) / width;

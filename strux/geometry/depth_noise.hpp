@@ -3,8 +3,10 @@
 /// Axial depth noise of a Kinect-style RGB-D sensor, sigma(z) = sigma0 + quadratic (z - z0)^2
 /// (standard deviation along the optical axis, metres; the quadratic model of Nguyen, Izadi and
 /// Lovell 2012). Every depth-dependent tolerance of the stages evaluates it through this one
-/// type; each stage config keeps its own three fields (its YAML keys) and builds the model from
-/// them with a `depth_noise()` accessor.
+/// type, which lives once in the shared SensorConfig (strux/geometry/sensor.hpp).
+
+#include <cmath>
+#include <stdexcept>
 
 namespace strux {
 
@@ -20,6 +22,22 @@ struct DepthNoiseModel {
   T Sigma(T z) const {
     const T dz = z - static_cast<T>(z0_m);
     return static_cast<T>(sigma0_m) + static_cast<T>(quadratic_per_m) * dz * dz;
+  }
+
+  /// Throws std::invalid_argument naming the field for a non-positive sigma0, a negative
+  /// quadratic term or a non-finite value.
+  void Validate() const {
+    if (!(std::isfinite(sigma0_m) && sigma0_m > 0.0))
+      throw std::invalid_argument("depth_noise.sigma0_m: must be finite and > 0");
+    if (!(std::isfinite(quadratic_per_m) && quadratic_per_m >= 0.0))
+      throw std::invalid_argument("depth_noise.quadratic_per_m: must be finite and >= 0");
+    if (!std::isfinite(z0_m)) throw std::invalid_argument("depth_noise.z0_m: must be finite");
+  }
+  template <class Self, class V>
+  static void VisitFields(Self& self, V& v) {
+    v("sigma0_m", self.sigma0_m);
+    v("quadratic_per_m", self.quadratic_per_m);
+    v("z0_m", self.z0_m);
   }
 };
 

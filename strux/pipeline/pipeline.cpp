@@ -17,8 +17,8 @@ double MsSince(Clock::time_point t0) {
 Pipeline::Pipeline(const PipelineConfig& config, semantics::ClassMap class_map,
                    std::optional<Eigen::Vector3d> gravity_world)
     : config_(config),
-      detector_(config.detector),
-      semantic_(config.semantic, std::move(class_map)),
+      detector_(config.detector, config.sensor),
+      semantic_(config.semantic, std::move(class_map), config.sensor),
       validator_(config.validation),
       free_top_memory_(config.free_top_memory),
       gravity_world_(std::move(gravity_world)) {
@@ -55,7 +55,7 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
   r.T_world_camera = frame.T_world_camera;
   r.width = geometric.detection.width;
   r.height = geometric.detection.height;
-  r.inlier_stride_px = config_.detector.preprocess.stride_px;
+  r.inlier_stride_px = geometric.detection.stride_px;
   r.planes = std::move(geometric.detection.planes);
   r.has_segmentation = semantic.semantic.has_segmentation;
   r.timings.detect_ms = geometric.detect_ms;
@@ -125,9 +125,10 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
   {
     const Image<uint8_t> no_labels;
     const auto& cls = r.has_segmentation ? semantic.semantic.class_image : no_labels;
+    const SensorConfig& sensor = config_.sensor;
     auto completed =
         components::CompleteComponents(r.planes, r.components, cls, frame.depth, frame.camera,
-                                       r.inlier_stride_px, r.up_cam, config_.completion);
+                                       r.inlier_stride_px, r.up_cam, sensor, config_.completion);
     // Stage 4c: with a pose, walls whose top is out of view inherit the free-top verdicts of
     // earlier views of their world surface.
     const std::vector<uint8_t> seen_free =
@@ -149,15 +150,11 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
       }
       c.completed_pixels = std::move(completed.pixels[i]);
       // Refit over the whole visible extent: inliers of the plane(s) + the completed points.
-      if (config_.completion.refit_planes && completed.stats[i].count >= 3.0) {
-        PlaneStats all = completed.stats[i];
-        for (const int pi : c.plane_indices) all.Merge(r.planes[static_cast<size_t>(pi)].stats);
-        const auto fit = all.Fit();
-        if (fit && fit->plane.AngleDeg(c.plane_cam) <= config_.completion.max_refit_angle_deg) {
-          c.plane_cam = fit->plane;
-          c.centroid_cam = fit->centroid;
-          if (frame.T_world_camera) c.plane_world = c.plane_cam.Transformed(*frame.T_world_camera);
-        }
+      if (const auto refit = components::RefitCompletedComponent(
+              r.planes, c, frame.depth, frame.camera, sensor, config_.completion)) {
+        c.plane_cam = refit->plane_cam;
+        c.centroid_cam = refit->centroid_cam;
+        if (frame.T_world_camera) c.plane_world = c.plane_cam.Transformed(*frame.T_world_camera);
       }
       kept.push_back(std::move(c));
     }

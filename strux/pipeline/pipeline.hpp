@@ -17,6 +17,7 @@
 #include "strux/components/structural_validation.hpp"
 #include "strux/detection/plane_detector.hpp"
 #include "strux/geometry/frame.hpp"
+#include "strux/geometry/sensor.hpp"
 #include "strux/pipeline/keyframes.hpp"
 #include "strux/semantics/class_map.hpp"
 #include "strux/semantics/segmenter.hpp"
@@ -26,6 +27,7 @@ namespace strux::pipeline {
 
 /// All stage configurations of the pipeline (YAML keys = field names, nested).
 struct PipelineConfig {
+  SensorConfig sensor;                              ///< Depth noise and range (all stages).
   detection::PlaneDetectorConfig detector;          ///< Stage 1: geometric estimator.
   semantics::SemanticPlanesConfig semantic;         ///< Stage 2: semantic planes.
   components::FusionConfig fusion;                  ///< Stage 3: geometric-semantic fusion.
@@ -34,7 +36,9 @@ struct PipelineConfig {
   components::FreeTopMemoryConfig free_top_memory;  ///< Stage 4c: free-top verdicts over time.
   KeyframeConfig keyframes;                         ///< Which frames the runtime processes.
 
+  /// Validates every section; throws std::invalid_argument naming the bad field.
   void Validate() const {
+    sensor.Validate();
     detector.Validate();
     semantic.Validate();
     fusion.Validate();
@@ -45,6 +49,7 @@ struct PipelineConfig {
   }
   template <class Self, class V>
   static void VisitFields(Self& self, V& v) {
+    v("sensor", self.sensor);
     v("detector", self.detector);
     v("semantic", self.semantic);
     v("fusion", self.fusion);

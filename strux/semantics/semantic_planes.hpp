@@ -8,72 +8,66 @@
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "strux/geometry/camera.hpp"
-#include "strux/geometry/depth_noise.hpp"
 #include "strux/geometry/image.hpp"
 #include "strux/geometry/plane.hpp"
+#include "strux/geometry/sensor.hpp"
 #include "strux/semantics/class_map.hpp"
 #include "strux/semantics/segmenter.hpp"
 
 namespace strux::semantics {
 
-/// Configuration of SemanticPlaneExtractor.
+/// Configuration of SemanticPlaneExtractor. Image sizes are angles of view (converted with
+/// PinholeCamera::PixelsForAngle) and sample counts are on that angular grid, so the same scene at
+/// any resolution with the same field of view gives the same planes. The depth noise model and
+/// the depth range come from the shared SensorConfig.
 struct SemanticPlanesConfig {
-  int stride_px = 4;                   ///< Sample every stride-th pixel in u and v (>= 1).
-  int min_segment_samples = 60;        ///< Smallest segment (in samples) worth a RANSAC.
-  int min_plane_samples = 40;          ///< Smallest inlier set (in samples) kept as a plane.
+  double sample_angle_deg = 0.4365;    ///< Sample grid step in u and v, degrees (4 px at f 525).
+  int min_segment_samples = 60;        ///< Smallest segment worth a RANSAC, grid samples.
+  int min_plane_samples = 40;          ///< Smallest inlier set kept as a plane, grid samples.
   int max_planes_per_segment = 2;      ///< Planes extracted per segment (corners join walls).
   double min_confidence = 0.3;         ///< Pixels below this segmentation confidence are ignored.
-  double min_depth_m = 0.3;            ///< Nearest depth used, metres.
-  double max_depth_m = 8.0;            ///< Farthest depth used, metres.
   double max_depth_jump_ratio = 0.06;  ///< Neighbouring samples with |dz| > ratio * z split a
                                        ///< segment (occlusion edges).
   int ransac_iterations = 60;          ///< RANSAC hypotheses per plane.
   int ransac_eval_samples = 400;       ///< Points scoring each hypothesis (subset, for speed).
   double inlier_sigmas = 3.0;          ///< Inlier band in units of the depth noise sigma(z).
   double min_inlier_threshold_m = 0.015;  ///< Inlier band floor, metres.
-  double noise_sigma0_m = 0.0012;  ///< Depth noise sigma(z) = s0 + s2 (z - z0)^2: s0, metres.
-  double noise_quadratic_per_m = 0.0019;  ///< s2, 1/metres.
-  double noise_z0_m = 0.4;                ///< z0, metres.
   uint32_t seed = 1;                      ///< RANSAC seed (mixed with the frame index).
 
-  /// The depth noise model of the three noise_* fields.
-  DepthNoiseModel depth_noise() const {
-    return {noise_sigma0_m, noise_quadratic_per_m, noise_z0_m};
-  }
+  /// Throws std::invalid_argument naming the first bad field.
   void Validate() const {
-    if (stride_px < 1 || min_segment_samples < 3 || min_plane_samples < 3 ||
-        max_planes_per_segment < 1 || ransac_iterations < 1 || ransac_eval_samples < 3)
-      throw std::invalid_argument("SemanticPlanesConfig: counts must be positive (stride >= 1)");
+    auto fail = [](const char* what) {
+      throw std::invalid_argument(std::string("SemanticPlanesConfig.") + what);
+    };
+    if (!(sample_angle_deg > 0.0 && sample_angle_deg < 10.0))
+      fail("sample_angle_deg: must be in (0, 10)");
+    if (min_segment_samples < 3) fail("min_segment_samples: must be >= 3");
+    if (min_plane_samples < 3) fail("min_plane_samples: must be >= 3");
+    if (max_planes_per_segment < 1) fail("max_planes_per_segment: must be >= 1");
     if (!(min_confidence >= 0.0 && min_confidence <= 1.0))
-      throw std::invalid_argument("SemanticPlanesConfig: min_confidence must be in [0, 1]");
-    if (!(min_depth_m >= 0.0 && max_depth_m > min_depth_m))
-      throw std::invalid_argument("SemanticPlanesConfig: need 0 <= min_depth_m < max_depth_m");
-    if (!(max_depth_jump_ratio > 0.0))
-      throw std::invalid_argument("SemanticPlanesConfig: max_depth_jump_ratio must be > 0");
-    if (!(inlier_sigmas > 0.0 && min_inlier_threshold_m > 0.0 && noise_sigma0_m > 0.0 &&
-          noise_quadratic_per_m >= 0.0))
-      throw std::invalid_argument("SemanticPlanesConfig: noise model and thresholds must be > 0");
+      fail("min_confidence: must be in [0, 1]");
+    if (!(max_depth_jump_ratio > 0.0)) fail("max_depth_jump_ratio: must be > 0");
+    if (ransac_iterations < 1) fail("ransac_iterations: must be >= 1");
+    if (ransac_eval_samples < 3) fail("ransac_eval_samples: must be >= 3");
+    if (!(inlier_sigmas > 0.0)) fail("inlier_sigmas: must be > 0");
+    if (!(min_inlier_threshold_m > 0.0)) fail("min_inlier_threshold_m: must be > 0");
   }
   template <class Self, class V>
   static void VisitFields(Self& self, V& v) {
-    v("stride_px", self.stride_px);
+    v("sample_angle_deg", self.sample_angle_deg);
     v("min_segment_samples", self.min_segment_samples);
     v("min_plane_samples", self.min_plane_samples);
     v("max_planes_per_segment", self.max_planes_per_segment);
     v("min_confidence", self.min_confidence);
-    v("min_depth_m", self.min_depth_m);
-    v("max_depth_m", self.max_depth_m);
     v("max_depth_jump_ratio", self.max_depth_jump_ratio);
     v("ransac_iterations", self.ransac_iterations);
     v("ransac_eval_samples", self.ransac_eval_samples);
     v("inlier_sigmas", self.inlier_sigmas);
     v("min_inlier_threshold_m", self.min_inlier_threshold_m);
-    v("noise_sigma0_m", self.noise_sigma0_m);
-    v("noise_quadratic_per_m", self.noise_quadratic_per_m);
-    v("noise_z0_m", self.noise_z0_m);
     v("seed", self.seed);
   }
 };
@@ -81,7 +75,7 @@ struct SemanticPlanesConfig {
 /// A labelled plane from one segment of the label map (an element of Pi_Psi).
 struct SemanticPlane {
   SemanticClass label = SemanticClass::kNone;  ///< Wall, floor or ceiling.
-  int class_id = -1;                           ///< Most frequent raw class id of the segment.
+  int class_id = -1;                           ///< Raw class id of the segment's first sample.
   int instance_id = 0;  ///< Instance id when the segment came from an instance map.
   Plane plane_cam;      ///< Canonical camera-frame plane (d > 0).
   Eigen::Vector3d centroid_cam = Eigen::Vector3d::Zero();  ///< Weighted inlier centroid, m.
@@ -99,13 +93,16 @@ struct SemanticPlanesResult {
   bool has_segmentation = false;  ///< False for an empty LabelMap (the `none` backend).
 };
 
-/// Class filtration + weighted RANSAC per segment. Segments are instances (when the label map
-/// has an instance map) or 4-connected components of one building class on the sample grid.
-/// Keeps scratch buffers between calls (no per-frame allocation), so use one instance per thread.
+/// The semantic validator: class filtration + weighted RANSAC per segment (the steps are in
+/// semantic_planes_steps.hpp). Segments are instances (when the label map has an instance map) or
+/// 4-connected components of one building class on the angular sample grid. Reuses its sample
+/// and segment buffers between calls, so use one instance per thread.
 class SemanticPlaneExtractor {
  public:
-  /// Validates `config` and `class_map` (std::invalid_argument).
-  SemanticPlaneExtractor(const SemanticPlanesConfig& config, ClassMap class_map);
+  /// Validates `config`, `class_map` and `sensor` (std::invalid_argument). `sensor` gives the
+  /// depth noise sigma(z) (weights, inlier band) and the usable depth range.
+  SemanticPlaneExtractor(const SemanticPlanesConfig& config, ClassMap class_map,
+                         const SensorConfig& sensor = {});
   ~SemanticPlaneExtractor();
   SemanticPlaneExtractor(SemanticPlaneExtractor&&) noexcept;
   SemanticPlaneExtractor& operator=(SemanticPlaneExtractor&&) noexcept;
@@ -118,12 +115,13 @@ class SemanticPlaneExtractor {
                                const PinholeCamera& camera, uint64_t seed_salt = 0);
 
   const ClassMap& class_map() const { return class_map_; }
+  const SensorConfig& sensor() const { return sensor_; }
 
  private:
   struct Scratch;
   SemanticPlanesConfig config_;
   ClassMap class_map_;
-  std::vector<SemanticClass> table_;
+  SensorConfig sensor_;
   std::unique_ptr<Scratch> scratch_;
 };
 

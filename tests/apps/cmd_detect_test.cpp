@@ -236,19 +236,19 @@ TEST_F(DetectCommand, PipelineConfigSetsEveryStage) {
   const std::string cfg = tmp_.str() + "/pipeline.yaml";
   // No detector: section at all: still a pipeline config (it used to be read as detector fields).
   WriteText(cfg,
-            "semantic:\n  ransac_iterations: 33\nvalidation:\n  min_inliers: 777\n"
+            "semantic:\n  ransac_iterations: 33\nvalidation:\n  min_area_m2: 777\n"
             "fusion: {}\n");
   RunResult r = RunStrux(tmp_, Base() + " --quiet --segmenter none --config " + cfg);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string saved = Slurp(out_ + "/pipeline_config.yaml");
   EXPECT_NE(saved.find("ransac_iterations: 33"), std::string::npos) << saved;
-  EXPECT_NE(saved.find("min_inliers: 777"), std::string::npos) << saved;
+  EXPECT_NE(saved.find("min_area_m2: 777"), std::string::npos) << saved;
   EXPECT_FALSE(fs::exists(out_ + "/pipeline_config.yaml.partial"));
   // The saved config is accepted again, with and without --segmenter.
   r = RunStrux(tmp_,
                Base() + " --quiet --segmenter none --config " + out_ + "/pipeline_config.yaml");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(Slurp(out_ + "/pipeline_config.yaml").find("min_inliers: 777"), std::string::npos);
+  EXPECT_NE(Slurp(out_ + "/pipeline_config.yaml").find("min_area_m2: 777"), std::string::npos);
   r = RunStrux(tmp_, Base() + " --quiet --config " + cfg);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Errors in any section name the file and the key path.
@@ -262,6 +262,38 @@ TEST_F(DetectCommand, PipelineConfigSetsEveryStage) {
   r = RunStrux(tmp_, Base() + " --quiet --segmenter none --config " + cfg);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(Slurp(out_ + "/pipeline_config.yaml").find("method: ransac"), std::string::npos);
+}
+
+// The `sensor:` section reaches the geometry-only detector: a range that ends before the room's
+// walls leaves every frame without planes, and the saved config (sensor + detector) carries it.
+// The old per-stage keys fail with their key path.
+TEST_F(DetectCommand, SensorSectionSetsTheRangeAndOldKeysFail) {
+  const std::string cfg = tmp_.str() + "/sensor.yaml";
+  WriteText(cfg, "sensor:\n  max_depth_m: 0.5\n  depth_noise: {sigma0_m: 0.0015}\n");
+  RunResult r = RunStrux(tmp_, Base() + " --quiet --config " + cfg);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto lines = ReadJsonl(out_ + "/planes.jsonl");
+  ASSERT_EQ(lines.size(), static_cast<size_t>(kFrames));
+  for (const auto& j : lines) EXPECT_TRUE(j["planes"].empty()) << j.dump();
+  const std::string saved = Slurp(out_ + "/detect_config.yaml");
+  EXPECT_NE(saved.find("sensor:\n"), std::string::npos) << saved;
+  EXPECT_NE(saved.find("max_depth_m: 0.5\n"), std::string::npos) << saved;
+  EXPECT_NE(saved.find("sigma0_m: 0.0015\n"), std::string::npos) << saved;
+  EXPECT_NE(saved.find("detector:\n"), std::string::npos) << saved;
+  // The saved config runs again with the same range.
+  r = RunStrux(tmp_, Base() + " --quiet --config " + out_ + "/detect_config.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const auto& j : ReadJsonl(out_ + "/planes.jsonl")) EXPECT_TRUE(j["planes"].empty());
+  WriteText(cfg, "detector:\n  organized: {noise_a_m: 0.002}\n");
+  r = RunStrux(tmp_, Base() + " --config " + cfg);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find(cfg + ": key 'detector.organized.noise_a_m': unknown key"),
+            std::string::npos)
+      << r.err;
+  WriteText(cfg, "sensor:\n  max_depth_m: 0.1\n");  // below min_depth_m
+  r = RunStrux(tmp_, Base() + " --config " + cfg);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("sensor.max_depth_m"), std::string::npos) << r.err;
 }
 
 TEST(DemoCommand, RunsTheWholePipelineAndScoresIt) {
@@ -315,7 +347,7 @@ TEST(SynthCommand, TumReaderTakesTheIntrinsicsItWrites) {
 TEST(DemoCommand, FailsWhenThePipelineKeepsNothing) {
   TempDir tmp{"apps"};
   const std::string cfg = tmp.str() + "/strict.yaml";
-  WriteText(cfg, "validation:\n  min_inliers: 100000000\n");  // every plane is too small
+  WriteText(cfg, "validation:\n  min_area_m2: 100000000\n");  // every plane is too small
   const RunResult r = RunStrux(tmp, "demo --frames 2 --no-per-frame --config " + cfg);
   EXPECT_NE(r.exit_code, 0) << r.out;
   EXPECT_NE(r.err.find("no wall or floor component"), std::string::npos) << r.err;

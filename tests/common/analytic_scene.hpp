@@ -7,12 +7,12 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <random>
 #include <vector>
 
 #include "strux/geometry/camera.hpp"
 #include "strux/geometry/image.hpp"
 #include "strux/geometry/plane.hpp"
+#include "strux/geometry/random.hpp"
 
 namespace strux::testing {
 
@@ -88,8 +88,7 @@ inline Rendered Render(const Scene& scene, const PinholeCamera& cam,
   out.depth.depth_scale = 5000.0;
   out.depth.raw = Image<uint16_t>(cam.width, cam.height, 1, 0);
   out.rect_index.assign(out.depth.raw.pixels(), -1);
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> gauss(0.0, 1.0);
+  Rng rng(seed);
   const Eigen::Matrix3d R = T_world_camera.linear();
   const Eigen::Vector3d o = T_world_camera.translation();
   for (int v = 0; v < cam.height; ++v) {
@@ -112,7 +111,7 @@ inline Rendered Render(const Scene& scene, const PinholeCamera& cam,
       }
       if (best_i < 0 || best > max_range_m) continue;
       double z = best;
-      if (noise) z += (0.0012 + 0.0019 * (z - 0.4) * (z - 0.4)) * gauss(rng);
+      if (noise) z += (0.0012 + 0.0019 * (z - 0.4) * (z - 0.4)) * rng.Normal();
       const size_t idx = static_cast<size_t>(v) * cam.width + u;
       out.depth.raw.data[idx] = static_cast<uint16_t>(std::lround(z * 5000.0));
       out.rect_index[idx] = best_i;

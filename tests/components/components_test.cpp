@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <optional>
+
 #include "strux/components/completion.hpp"
 #include "strux/components/fusion.hpp"
 #include "strux/components/structural_validation.hpp"
@@ -299,9 +302,33 @@ TEST(EstimateUp, FromFloorOrFromTwoWalls) {
   EXPECT_GT(from_walls.up_cam.dot(up), std::cos(0.5 * M_PI / 180.0));
 }
 
+/// The size check is metric (plane extent), so it does not depend on the image resolution.
+TEST(StructuralValidator, MinAreaRejectsSmallPlanes) {
+  std::vector<DetectedPlane> planes = {MakePlane({0, 0, -1}, 3.0), MakePlane({1, 0, -1}, 2.0)};
+  planes[0].extent_m = {2.0, 1.5};  // 3 m^2
+  planes[1].extent_m = {0.5, 0.4};  // 0.2 m^2
+  const std::vector<Candidate> cands = {{0, SemanticClass::kWall, 0, 1.0},
+                                        {1, SemanticClass::kWall, 1, 1.0}};
+  ValidationConfig c;
+  c.min_area_m2 = 1.0;
+  const auto res = StructuralValidator(c).Validate(planes, cands, UprightContext());
+  ASSERT_EQ(res.components.size(), 1u);
+  EXPECT_EQ(res.components[0].plane_index, 0);
+  ASSERT_EQ(res.rejected.size(), 1u);
+  EXPECT_EQ(res.rejected[0].reason, RejectReason::kTooSmall);
+  // The default keeps every size.
+  EXPECT_EQ(StructuralValidator(ValidationConfig{})
+                .Validate(planes, cands, UprightContext())
+                .components.size(),
+            2u);
+}
+
 TEST(ValidationConfig, RejectsBadValues) {
   ValidationConfig c;
   c.floor_tol_deg = 95.0;
+  EXPECT_THROW(c.Validate(), std::invalid_argument);
+  c = {};
+  c.min_area_m2 = -1.0;
   EXPECT_THROW(c.Validate(), std::invalid_argument);
   c = {};
   c.step_height_m = 0.0;
@@ -317,9 +344,9 @@ struct KitchenParts {
   int wall = -1, front = -1;  // planes of the x = 5 wall and of the cupboard front (x = 4.4)
 };
 
-KitchenParts RenderKitchenParts(const Eigen::Isometry3d& pose) {
+KitchenParts RenderKitchenParts(const Eigen::Isometry3d& pose,
+                                const PinholeCamera& cam = PinholeCamera{}.Scaled(320, 240)) {
   KitchenParts k;
-  const auto cam = PinholeCamera{}.Scaled(320, 240);
   k.lf = testing::RenderLabelled(testing::KitchenScene(), cam, pose);
   k.planes = testing::PlanesFromRects(k.lf, 300);
   for (size_t i = 0; i < k.planes.size(); ++i) {
@@ -365,7 +392,7 @@ TEST(CompleteComponents, AddsLabelledPixelsOnThePlaneOnly) {
   cfg.Validate();
   const CompletionResult r =
       CompleteComponents(k.planes, comps, ClassImage(k.lf), k.lf.frame.depth, k.lf.frame.camera, 1,
-                         -Eigen::Vector3d::UnitY(), cfg);
+                         -Eigen::Vector3d::UnitY(), SensorConfig{}, cfg);
   ASSERT_EQ(r.pixels.size(), 1u);
   size_t on_wall = 0;
   for (const int32_t p : r.pixels[0]) {
@@ -384,7 +411,7 @@ TEST(CompleteComponents, AddsLabelledPixelsOnThePlaneOnly) {
   // Without labels nothing is completed.
   const CompletionResult none =
       CompleteComponents(k.planes, comps, Image<uint8_t>(), k.lf.frame.depth, k.lf.frame.camera, 1,
-                         -Eigen::Vector3d::UnitY(), cfg);
+                         -Eigen::Vector3d::UnitY(), SensorConfig{}, cfg);
   EXPECT_TRUE(none.pixels[0].empty());
 }
 
@@ -401,17 +428,148 @@ TEST(CompleteComponents, FreeTopRejectsCupboardFrontKeepsWall) {
                                           WallComponent(k.planes, k.front)};
     CompletionConfig cfg;
     const Eigen::Vector3d up_cam = pose.linear().transpose() * Eigen::Vector3d::UnitZ();
-    const CompletionResult r = CompleteComponents(
-        k.planes, comps, Image<uint8_t>(), k.lf.frame.depth, k.lf.frame.camera, 1, up_cam, cfg);
+    const CompletionResult r =
+        CompleteComponents(k.planes, comps, Image<uint8_t>(), k.lf.frame.depth, k.lf.frame.camera,
+                           1, up_cam, SensorConfig{}, cfg);
     // Looking down (target z 0.6) the wall's top is above the image: nothing to say. Looking
     // up, it meets the ceiling: closed.
     EXPECT_EQ(r.top_edge[0], target_z < 1.0 ? TopEdge::kUnknown : TopEdge::kClosed)
         << "wall, target z " << target_z;
     EXPECT_EQ(r.top_edge[1], TopEdge::kFree) << "cupboard front, target z " << target_z;
     cfg.reject_free_top_walls = false;
-    const CompletionResult off = CompleteComponents(
-        k.planes, comps, Image<uint8_t>(), k.lf.frame.depth, k.lf.frame.camera, 1, up_cam, cfg);
+    const CompletionResult off =
+        CompleteComponents(k.planes, comps, Image<uint8_t>(), k.lf.frame.depth, k.lf.frame.camera,
+                           1, up_cam, SensorConfig{}, cfg);
     EXPECT_EQ(off.top_edge[1], TopEdge::kUnknown);
+  }
+}
+
+/// Keeps the inliers on the detector's sampling grid of step `stride` (u, v multiples of it).
+void KeepGrid(std::vector<DetectedPlane>& planes, int width, int stride) {
+  for (auto& p : planes) {
+    std::vector<int32_t> kept;
+    for (const int32_t px : p.inlier_pixels)
+      if ((px % width) % stride == 0 && (px / width) % stride == 0) kept.push_back(px);
+    p.inlier_pixels = std::move(kept);
+  }
+}
+
+/// The detector kept the left half of a wall and tilted its plane by 1 deg: the refit over the
+/// inliers and the completed right half turns it back onto the wall; it keeps the old plane when
+/// off, when turning too much, or with nothing completed.
+TEST(RefitCompletedComponent, RecoversTheWallFromAllItsPixels) {
+  KitchenParts k = RenderKitchenParts(testing::KitchenPose());
+  ASSERT_GE(k.wall, 0);
+  const auto& cam = k.lf.frame.camera;
+  const Plane truth = k.planes[static_cast<size_t>(k.wall)].plane_cam;
+  const int W = cam.width;
+  auto& px = k.planes[static_cast<size_t>(k.wall)].inlier_pixels;
+  px.erase(std::remove_if(px.begin(), px.end(), [&](int32_t p) { return p % W >= W / 2; }),
+           px.end());
+  Component c = WallComponent(k.planes, k.wall);
+  // A plane tilted 1 deg about the camera's y axis through the wall's centroid.
+  const Eigen::Vector3d centroid = k.planes[static_cast<size_t>(k.wall)].centroid_cam;
+  const Eigen::Vector3d n =
+      Eigen::AngleAxisd(1.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()) * truth.normal;
+  c.plane_cam = Plane::FromPointNormal(centroid, n).OrientedToward(Eigen::Vector3d::Zero());
+  const CompletionConfig cfg;
+  const CompletionResult r = CompleteComponents(k.planes, {c}, ClassImage(k.lf), k.lf.frame.depth,
+                                                cam, 1, -Eigen::Vector3d::UnitY(), {}, cfg);
+  c.completed_pixels = r.pixels[0];
+  ASSERT_GT(c.completed_pixels.size(), 1000u);
+  const auto refit = RefitCompletedComponent(k.planes, c, k.lf.frame.depth, cam, {}, cfg);
+  ASSERT_TRUE(refit.has_value());
+  EXPECT_LT(refit->plane_cam.AngleDeg(truth), 0.2);
+  EXPECT_NEAR(refit->plane_cam.d, truth.d, 0.01);
+  EXPECT_GT(refit->plane_cam.d, 0.0);
+  CompletionConfig off = cfg;
+  off.refit_planes = false;
+  EXPECT_FALSE(RefitCompletedComponent(k.planes, c, k.lf.frame.depth, cam, {}, off).has_value());
+  CompletionConfig tight = cfg;
+  tight.max_refit_angle_deg = 0.5;  // the refit turns 1 deg: keep the old plane
+  EXPECT_FALSE(RefitCompletedComponent(k.planes, c, k.lf.frame.depth, cam, {}, tight).has_value());
+  c.completed_pixels.resize(2);  // nothing completed to speak of
+  EXPECT_FALSE(RefitCompletedComponent(k.planes, c, k.lf.frame.depth, cam, {}, cfg).has_value());
+}
+
+/// Drops the inliers of `plane` whose world point lies less than `margin_m` below `top_z` (the
+/// detector's inliers end raggedly below a surface's top edge).
+void TrimTop(DetectedPlane& plane, const LabelledFrame& lf, const Eigen::Isometry3d& pose,
+             double top_z, double margin_m) {
+  const int W = lf.frame.depth.width();
+  auto& px = plane.inlier_pixels;
+  px.erase(std::remove_if(px.begin(), px.end(),
+                          [&](int32_t p) {
+                            const double z = lf.frame.depth.MetresAt(static_cast<size_t>(p));
+                            const Eigen::Vector3d w =
+                                pose * lf.frame.camera.Backproject(p % W, p / W, z);
+                            return w.z() > top_z - margin_m;
+                          }),
+           px.end());
+}
+
+/// The kitchen at 640 x 480 and at 1280 x 960 (same field of view, detector grid of 0.22 deg:
+/// 2 px and 4 px): the same free-top verdicts, the same share of the wall completed and the same
+/// refitted plane; with a fixed 2 px grid at both resolutions the verdicts stay the same too.
+/// The inliers end 12 cm below the tops of the wall and the cupboard front (about 1.7 deg, 16 px
+/// at 640 x 480), so the walk up must cross them: a walk limit in pixels would not reach the
+/// edge at 1280 x 960.
+TEST(CompleteComponents, SameVerdictsAtTwiceTheResolution) {
+  const PinholeCamera lo;
+  const PinholeCamera hi = lo.Scaled(1280, 960);
+  for (const double target_z : {0.6, 2.2}) {
+    const Eigen::Isometry3d pose =
+        testing::LookAt(Eigen::Vector3d(0.8, 1.2, 1.5), Eigen::Vector3d(4.5, 0.9, target_z));
+    const Eigen::Vector3d up_cam = pose.linear().transpose() * Eigen::Vector3d::UnitZ();
+    struct Outcome {
+      std::vector<TopEdge> top;
+      double completed_fraction = 0.0;  // completed pixels x stride^2 / image pixels
+      std::optional<ComponentRefit> refit;
+    };
+    auto run = [&](KitchenParts k, int stride) {
+      const PinholeCamera cam = k.lf.frame.camera;
+      EXPECT_GE(k.wall, 0);
+      EXPECT_GE(k.front, 0);
+      Outcome o;
+      if (k.wall < 0 || k.front < 0) return o;
+      KeepGrid(k.planes, cam.width, stride);
+      const CompletionConfig cfg;
+      // Free-top verdicts on the trimmed inliers (no labels: nothing completed back).
+      auto trimmed = k.planes;
+      TrimTop(trimmed[static_cast<size_t>(k.wall)], k.lf, pose, 2.7, 0.12);
+      TrimTop(trimmed[static_cast<size_t>(k.front)], k.lf, pose, 0.9, 0.12);
+      const std::vector<Component> both = {WallComponent(trimmed, k.wall),
+                                           WallComponent(trimmed, k.front)};
+      o.top = CompleteComponents(trimmed, both, Image<uint8_t>(), k.lf.frame.depth, cam, stride,
+                                 up_cam, {}, cfg)
+                  .top_edge;
+      // Completion of a wall whose detector kept only its left half, then the refit.
+      auto& px = k.planes[static_cast<size_t>(k.wall)].inlier_pixels;
+      px.erase(std::remove_if(px.begin(), px.end(),
+                              [&](int32_t p) { return p % cam.width >= cam.width / 2; }),
+               px.end());
+      std::vector<Component> wall = {WallComponent(k.planes, k.wall)};
+      const CompletionResult r = CompleteComponents(k.planes, wall, ClassImage(k.lf),
+                                                    k.lf.frame.depth, cam, stride, up_cam, {}, cfg);
+      o.completed_fraction = static_cast<double>(r.pixels[0].size()) * stride * stride /
+                             (static_cast<double>(cam.width) * cam.height);
+      wall[0].completed_pixels = r.pixels[0];
+      o.refit = RefitCompletedComponent(k.planes, wall[0], k.lf.frame.depth, cam, {}, cfg);
+      return o;
+    };
+    const KitchenParts k_hi = RenderKitchenParts(pose, hi);
+    const Outcome a = run(RenderKitchenParts(pose, lo), 2), b = run(k_hi, 4), c = run(k_hi, 2);
+    ASSERT_EQ(a.top.size(), 2u);
+    EXPECT_EQ(a.top[0], target_z < 1.0 ? TopEdge::kUnknown : TopEdge::kClosed) << target_z;
+    EXPECT_EQ(a.top[1], TopEdge::kFree) << target_z;
+    EXPECT_EQ(b.top, a.top) << target_z;
+    EXPECT_EQ(c.top, a.top) << target_z;
+    EXPECT_GT(a.completed_fraction, 0.01);
+    EXPECT_NEAR(b.completed_fraction, a.completed_fraction, 0.05 * a.completed_fraction);
+    EXPECT_NEAR(c.completed_fraction, a.completed_fraction, 0.05 * a.completed_fraction);
+    ASSERT_TRUE(a.refit && b.refit);
+    EXPECT_LT(b.refit->plane_cam.AngleDeg(a.refit->plane_cam), 0.2);
+    EXPECT_NEAR(b.refit->plane_cam.d, a.refit->plane_cam.d, 0.005);
   }
 }
 
@@ -425,6 +583,12 @@ TEST(CompletionConfig, ValidateRejectsBadValues) {
   EXPECT_THROW(c.Validate(), std::invalid_argument);
   c = CompletionConfig{};
   c.max_free_top_fraction = 1.5;
+  EXPECT_THROW(c.Validate(), std::invalid_argument);
+  c = CompletionConfig{};
+  c.top_gap_angle_deg = 0.0;
+  EXPECT_THROW(c.Validate(), std::invalid_argument);
+  c = CompletionConfig{};
+  c.refit_irls_passes = -1;
   EXPECT_THROW(c.Validate(), std::invalid_argument);
 }
 

@@ -1,6 +1,7 @@
 # Detection tests (analytic rooms + the real redkitchen frames when present).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
-strux_add_test(NAME detection_tests SOURCES plane_detector_test.cpp
+strux_add_test(NAME detection_tests SOURCES plane_detector_test.cpp ransac_steps_test.cpp
+  organized_steps_test.cpp
   LIBS strux::detection opencv_core opencv_imgcodecs)
 
 # Micro-benchmark of the detector (not a ctest): real redkitchen frames and an analytic room.

@@ -85,7 +85,7 @@ TEST_P(AnalyticRoom, FindsFloorAndVisibleWallsWithoutSpuriousPlanes) {
           << "rect " << r << " (label " << scene.rects[r].label << ") from eye " << eye.transpose()
           << " not found";
     }
-    const int stride = detector.config().preprocess.stride_px;
+    const int stride = res.stride_px;
     const size_t sampled = cam.width * cam.height / (stride * stride);
     for (const auto& p : res.planes) {
       if (p.inlier_pixels.size() < 0.02 * sampled) continue;
@@ -220,10 +220,12 @@ TEST(PlaneDetector, DepthOutsideRangeIsIgnored) {
   const Scene scene = BoxRoom();
   const PinholeCamera cam;
   const auto frame = Render(scene, cam, LookAt({1.0, 1.0, 1.4}, {4.5, 3.2, 0.6}), true, 3);
-  PlaneDetectorConfig cfg;
-  cfg.preprocess.max_depth_m = 0.5;  // the whole room is farther away
-  PlaneDetector detector(cfg);
-  EXPECT_TRUE(detector.Detect(frame.depth, cam).planes.empty());
+  SensorConfig sensor;
+  sensor.max_depth_m = 0.5;  // the whole room is farther away
+  for (const Method m : {Method::kOrganized, Method::kRansac}) {
+    PlaneDetector detector(ConfigFor(m), sensor);
+    EXPECT_TRUE(detector.Detect(frame.depth, cam).planes.empty()) << ToString(m);
+  }
 }
 
 // The optional preprocessing variants: voxel-grid down-sampling (RANSAC) still recovers the
@@ -251,8 +253,9 @@ TEST(PlaneDetector, VoxelGridAndEuclideanRangeOptions) {
   for (const Method m : {Method::kOrganized, Method::kRansac}) {
     PlaneDetectorConfig near = ConfigFor(m);
     near.preprocess.euclidean_range = true;
-    near.preprocess.max_depth_m = 2.5;
-    PlaneDetector detector(near);
+    SensorConfig sensor;
+    sensor.max_depth_m = 2.5;
+    PlaneDetector detector(near, sensor);
     for (const auto& p : detector.Detect(frame.depth, cam).planes) {
       for (const int32_t px : p.inlier_pixels) {
         const double z = frame.depth.MetresAt(px);
@@ -283,16 +286,14 @@ TEST(PlaneDetectorConfig, ValidateRejectsBadValues) {
   };
   expect_bad([](PlaneDetectorConfig& c) { c.preprocess.stride_px = 0; });
   expect_bad([](PlaneDetectorConfig& c) { c.preprocess.voxel_size_m = -0.1; });
-  expect_bad([](PlaneDetectorConfig& c) { c.preprocess.min_depth_m = -1.0; });
-  expect_bad([](PlaneDetectorConfig& c) { c.preprocess.max_depth_m = c.preprocess.min_depth_m; });
-  expect_bad([](PlaneDetectorConfig& c) { c.preprocess.max_depth_m = NAN; });
-  expect_bad([](PlaneDetectorConfig& c) { c.organized.cell_size_px = 1; });
-  expect_bad([](PlaneDetectorConfig& c) { c.organized.cell_size_px = 9; });  // not x stride 2
+  expect_bad([](PlaneDetectorConfig& c) { c.organized.cell_size_samples = 1; });
+  expect_bad([](PlaneDetectorConfig& c) { c.organized.cell_size_samples = 65; });
+  expect_bad([](PlaneDetectorConfig& c) { c.preprocess.sample_angle_deg = 0.0; });
+  expect_bad([](PlaneDetectorConfig& c) { c.preprocess.sample_angle_deg = NAN; });
   expect_bad([](PlaneDetectorConfig& c) { c.organized.min_valid_fraction = 0.0; });
   expect_bad([](PlaneDetectorConfig& c) { c.organized.planarity_sigma_factor = 0.0; });
   expect_bad([](PlaneDetectorConfig& c) { c.organized.merge_angle_deg = 95.0; });
-  expect_bad([](PlaneDetectorConfig& c) { c.organized.noise_a_m = 0.0; });
-  expect_bad([](PlaneDetectorConfig& c) { c.organized.min_inliers = 2; });
+  expect_bad([](PlaneDetectorConfig& c) { c.organized.min_plane_area_deg2 = 0.0; });
   expect_bad([](PlaneDetectorConfig& c) { c.organized.refit_irls_passes = -1; });
   expect_bad([](PlaneDetectorConfig& c) { c.organized.refit_sigma_factor = 0.0; });
   expect_bad([](PlaneDetectorConfig& c) { c.ransac.distance_threshold_m = 0.0; });
@@ -302,14 +303,19 @@ TEST(PlaneDetectorConfig, ValidateRejectsBadValues) {
   expect_bad([](PlaneDetectorConfig& c) { c.ransac.score_sample_size = 5; });
   expect_bad([](PlaneDetectorConfig& c) { c.ransac.connectivity_radius = 0; });
   expect_bad([](PlaneDetectorConfig& c) { c.ransac.connectivity_max_gap_m = 0.0; });
-  expect_bad([](PlaneDetectorConfig& c) { c.ransac.noise_a_m = 0.0; });
-  expect_bad([](PlaneDetectorConfig& c) { c.ransac.noise_b_per_m = -1.0; });
   expect_bad([](PlaneDetectorConfig& c) { c.method = static_cast<Method>(7); });
-  // The cell/stride coupling only matters for the organized method.
-  PlaneDetectorConfig ransac_odd;
-  ransac_odd.method = Method::kRansac;
-  ransac_odd.organized.cell_size_px = 9;
-  EXPECT_NO_THROW(ransac_odd.Validate());
+  // The noise model and the depth range are the sensor's: PlaneDetector validates it too.
+  auto expect_bad_sensor = [](auto mutate) {
+    SensorConfig s;
+    mutate(s);
+    EXPECT_THROW(s.Validate(), std::invalid_argument);
+    EXPECT_THROW((PlaneDetector{PlaneDetectorConfig{}, s}), std::invalid_argument);
+  };
+  expect_bad_sensor([](SensorConfig& s) { s.min_depth_m = -1.0; });
+  expect_bad_sensor([](SensorConfig& s) { s.max_depth_m = s.min_depth_m; });
+  expect_bad_sensor([](SensorConfig& s) { s.max_depth_m = NAN; });
+  expect_bad_sensor([](SensorConfig& s) { s.depth_noise.sigma0_m = 0.0; });
+  expect_bad_sensor([](SensorConfig& s) { s.depth_noise.quadratic_per_m = -1.0; });
 }
 
 TEST(PlaneDetectorConfig, MethodRoundTripsThroughStrings) {
@@ -338,11 +344,19 @@ TEST(PlaneDetectorConfig, VisitFieldsCoversNestedConfigs) {
   auto has = [&](const std::string& n) {
     return std::find(v.names.begin(), v.names.end(), n) != v.names.end();
   };
-  for (const char* n :
-       {"method", "preprocess", "organized", "ransac", "stride_px", "max_depth_m", "cell_size_px",
-        "min_inliers", "distance_threshold_m", "seed", "weighted_refit", "refit_irls_passes",
-        "refit_sigma_factor", "noise_b_per_m"}) {
+  for (const char* n : {"method", "preprocess", "organized", "ransac", "stride_px",
+                        "cell_size_samples", "min_inliers", "distance_threshold_m", "seed",
+                        "weighted_refit", "refit_irls_passes", "refit_sigma_factor"}) {
     EXPECT_TRUE(has(n)) << n;
+  }
+  // The range and the noise model moved to the shared SensorConfig (nested depth_noise).
+  for (const char* n : {"max_depth_m", "quadratic_per_m"}) EXPECT_FALSE(has(n)) << n;
+  SensorConfig sensor;
+  NameCollector sv;
+  SensorConfig::VisitFields(sensor, sv);
+  for (const char* n :
+       {"depth_noise", "sigma0_m", "quadratic_per_m", "z0_m", "min_depth_m", "max_depth_m"}) {
+    EXPECT_NE(std::find(sv.names.begin(), sv.names.end(), n), sv.names.end()) << n;
   }
 }
 
@@ -397,8 +411,10 @@ TEST(PlaneDetector, CopiesAndMovesKeepWorking) {
 /// frame's true floor pixels meets the 2 deg / 3 cm tolerance in only 48 frames. Both methods
 /// are deterministic; the bounds equal the measured figures with the inverse-variance weighted
 /// final refit (organized 48, with one robust reweighting pass; RANSAC 45, was 47 / 43 with the
-/// equally weighted fit) minus a small margin for RANSAC's random draws. Organized still misses
-/// frames 195 and 196 (far floor at a grazing angle, 1.7 deg / -3.8 cm and 3.8 deg / 2.9 cm).
+/// equally weighted fit) minus a small margin for RANSAC's random draws (with strux::Rng, up to
+/// 3 refits and pieces on their round's plane: 46, and 44-47 over seeds 1-11). Organized
+/// still misses frames 195 and 196 (far floor at a grazing angle, 1.7 deg / -3.8 cm and
+/// 3.8 deg / 2.9 cm).
 constexpr int kOrganizedMinFloorHits = 48;
 constexpr int kRansacMinFloorHits = 42;
 

@@ -2,23 +2,22 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "strux/geometry/camera.hpp"
 #include "strux/geometry/config.hpp"
+#include "strux/geometry/random.hpp"
 
 namespace strux {
 namespace {
 
 TEST(PlaneStats, FitRecoversNoisyPlane) {
   const Plane truth = Plane::FromPointNormal({0, 0, 2}, {0.1, -0.3, -1.0});
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  std::normal_distribution<double> noise(0.0, 0.002);
+  Rng rng(3);
   Eigen::Vector3d a = truth.normal.unitOrthogonal(), b = truth.normal.cross(a);
   PlaneStats stats;
   for (int i = 0; i < 2000; ++i) {
-    stats.Add(Eigen::Vector3d(0, 0, 2) + uni(rng) * a + uni(rng) * b + noise(rng) * truth.normal);
+    const double s = rng.Uniform(-1.0, 1.0), t = rng.Uniform(-1.0, 1.0);
+    const double noise = 0.002 * rng.Normal();
+    stats.Add(Eigen::Vector3d(0, 0, 2) + s * a + t * b + noise * truth.normal);
   }
   const auto fit = stats.Fit();
   ASSERT_TRUE(fit.has_value());

@@ -218,13 +218,78 @@ TEST(ConfigYaml, SectionOfALargerConfig) {
   EXPECT_EQ(LoadConfigYaml<Outer>(path, "detector").budget, 8u);
 }
 
+// The shared sensor section: the range (which PreprocessConfig used to hold) and the nested
+// depth noise model round-trip; a bad nested value names its key path and field.
+TEST(ConfigYaml, SensorConfigRoundTripWithNestedDepthNoise) {
+  SensorConfig c;
+  c.max_depth_m = 4.25;
+  c.min_depth_m = 0.45;
+  c.depth_noise.sigma0_m = 0.002;
+  c.depth_noise.quadratic_per_m = 0.0025;
+  c.depth_noise.z0_m = 0.5;
+  const std::string text = ConfigToYaml(c, "sensor");
+  EXPECT_NE(text.find("sensor:\n  depth_noise:\n    sigma0_m: 0.002\n"), std::string::npos) << text;
+  TempDir tmp{"cfg"};
+  const std::string path = tmp.str() + "/sensor.yaml";
+  WriteText(path, text);
+  const SensorConfig back = LoadConfigYaml<SensorConfig>(path, "sensor");
+  EXPECT_EQ(back.max_depth_m, 4.25);
+  EXPECT_EQ(back.min_depth_m, 0.45);
+  EXPECT_EQ(back.depth_noise.sigma0_m, 0.002);
+  EXPECT_EQ(back.depth_noise.quadratic_per_m, 0.0025);
+  EXPECT_EQ(back.depth_noise.z0_m, 0.5);
+  EXPECT_EQ(ConfigToYaml(back, "sensor"), text);
+  // A partial nested section keeps the other defaults.
+  const auto partial =
+      ConfigFromYaml<SensorConfig>(YAML::Load("depth_noise: {z0_m: 0.7}"), "cfg.yaml");
+  EXPECT_EQ(partial.depth_noise.z0_m, 0.7);
+  EXPECT_EQ(partial.depth_noise.sigma0_m, DepthNoiseModel{}.sigma0_m);
+  EXPECT_EQ(partial.max_depth_m, SensorConfig{}.max_depth_m);
+  try {
+    ConfigFromYaml<SensorConfig>(YAML::Load("depth_noise: {sigma0_m: 0}"), "cfg.yaml", "sensor");
+    FAIL();
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("cfg.yaml: key 'sensor.depth_noise': invalid value"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("sigma0_m"), std::string::npos) << what;
+  }
+  try {
+    ConfigFromYaml<SensorConfig>(YAML::Load("max_depth_m: 0.1"), "cfg.yaml", "sensor");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sensor.max_depth_m"), std::string::npos) << e.what();
+  }
+}
+
+// The noise model and the range are no longer stage fields: the old keys are unknown keys, named
+// with their key path and the keys valid there.
+TEST(ConfigYaml, OldPerStageSensorKeysAreRejected) {
+  using detection::PlaneDetectorConfig;
+  for (const char* key : {"organized: {noise_a_m: 0.002}", "ransac: {noise_b_per_m: 0.002}",
+                          "preprocess: {max_depth_m: 5}", "preprocess: {min_depth_m: 0.2}"}) {
+    try {
+      ConfigFromYaml<PlaneDetectorConfig>(YAML::Load(key), "cfg.yaml", "detector");
+      ADD_FAILURE() << key << " was accepted";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      const std::string yaml = key;
+      const std::string path =
+          "detector." + yaml.substr(0, yaml.find(':')) + "." +
+          yaml.substr(yaml.find('{') + 1, yaml.find(':', yaml.find('{')) - yaml.find('{') - 1);
+      EXPECT_NE(what.find("cfg.yaml: key '" + path + "': unknown key (valid here: "),
+                std::string::npos)
+          << what;
+    }
+  }
+}
+
 TEST(ConfigYaml, PlaneDetectorConfigRoundTrip) {
   using detection::Method;
   using detection::PlaneDetectorConfig;
   PlaneDetectorConfig c;
   c.method = Method::kRansac;
   c.preprocess.stride_px = 3;
-  c.preprocess.max_depth_m = 4.25;
   c.preprocess.euclidean_range = true;
   c.organized.merge_angle_deg = 12.5;
   c.organized.refine_boundaries = false;
@@ -235,7 +300,6 @@ TEST(ConfigYaml, PlaneDetectorConfigRoundTrip) {
   EXPECT_EQ(ConfigToYaml(back), text);
   EXPECT_EQ(back.method, Method::kRansac);
   EXPECT_EQ(back.preprocess.stride_px, 3);
-  EXPECT_EQ(back.preprocess.max_depth_m, 4.25);
   EXPECT_TRUE(back.preprocess.euclidean_range);
   EXPECT_EQ(back.organized.merge_angle_deg, 12.5);
   EXPECT_FALSE(back.organized.refine_boundaries);

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "io/components_writer.hpp"
 #include "io/config_yaml.hpp"
@@ -17,7 +19,7 @@ namespace fs = std::filesystem;
 
 TEST(PipelineConfigYaml, RoundTripsEveryField) {
   PipelineConfig c;
-  c.semantic.stride_px = 3;
+  c.semantic.sample_angle_deg = 0.5;
   c.fusion.min_overlap = 0.45;
   c.validation.step_height_m = 0.3;
   c.validation.merge_coplanar_walls = true;
@@ -26,11 +28,50 @@ TEST(PipelineConfigYaml, RoundTripsEveryField) {
   const std::string text = io::ConfigToYaml(c);
   const auto back = io::ConfigFromYaml<PipelineConfig>(YAML::Load(text), "test");
   EXPECT_EQ(io::ConfigToYaml(back), text);
-  EXPECT_EQ(back.semantic.stride_px, 3);
+  EXPECT_EQ(back.semantic.sample_angle_deg, 0.5);
   EXPECT_EQ(back.keyframes.mode, KeyframeMode::kMotion);
   EXPECT_TRUE(back.validation.merge_coplanar_walls);
   EXPECT_THROW(io::ConfigFromYaml<PipelineConfig>(YAML::Load("fusion: {min_overlap: 2}"), "t"),
                io::InputError);
+}
+
+// The pipeline YAML has one `sensor:` section (nested depth_noise included) that round-trips;
+// the per-stage keys it replaced are unknown keys, named with their path.
+TEST(PipelineConfigYaml, SensorSectionRoundTripsAndOldStageKeysAreRejected) {
+  PipelineConfig c;
+  c.sensor.max_depth_m = 8.0;
+  c.sensor.depth_noise.quadratic_per_m = 0.0031;
+  const std::string text = io::ConfigToYaml(c);
+  EXPECT_EQ(text.rfind("sensor:\n  depth_noise:\n", 0), 0u) << text;  // the first section
+  const auto back = io::ConfigFromYaml<PipelineConfig>(YAML::Load(text), "test");
+  EXPECT_EQ(back.sensor.max_depth_m, 8.0);
+  EXPECT_EQ(back.sensor.depth_noise.quadratic_per_m, 0.0031);
+  EXPECT_EQ(io::ConfigToYaml(back), text);
+  const auto only_z0 =
+      io::ConfigFromYaml<PipelineConfig>(YAML::Load("sensor: {depth_noise: {z0_m: 0.6}}"), "test");
+  EXPECT_EQ(only_z0.sensor.depth_noise.z0_m, 0.6);
+  EXPECT_EQ(only_z0.sensor.max_depth_m, SensorConfig{}.max_depth_m);
+  for (const std::string key :
+       {"detector.organized.noise_a_m", "detector.ransac.noise_z0_m",
+        "detector.preprocess.max_depth_m", "semantic.max_depth_m", "semantic.noise_sigma0_m",
+        "completion.max_depth_m", "completion.noise_quadratic_per_m"}) {
+    // "a.b.c" as nested flow maps: {a: {b: {c: 1}}}.
+    std::string yaml = "1", rest = key;
+    std::vector<std::string> parts;
+    for (size_t dot; (dot = rest.find('.')) != std::string::npos; rest = rest.substr(dot + 1)) {
+      parts.push_back(rest.substr(0, dot));
+    }
+    parts.push_back(rest);
+    for (auto it = parts.rbegin(); it != parts.rend(); ++it) yaml = "{" + *it + ": " + yaml + "}";
+    try {
+      io::ConfigFromYaml<PipelineConfig>(YAML::Load(yaml), "cfg.yaml");
+      ADD_FAILURE() << key << " accepted";
+    } catch (const io::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("cfg.yaml: key '" + key + "': unknown key"),
+                std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(ComponentsWriter, RecordAndMaskDescribeTheComponents) {

@@ -3,7 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <deque>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "strux/pipeline/keyframes.hpp"
 #include "strux/pipeline/runtime.hpp"
@@ -282,6 +287,57 @@ TEST(Runtime, KeyframeOnlyModeSkipsFrames) {
   EXPECT_EQ(rt.Spin(src), 3u);
   ASSERT_EQ(sink.results.size(), 3u);
   EXPECT_EQ(sink.results[1].frame_index, 2u);
+}
+
+// The shared sensor section is validated with the pipeline; the message names the bad field
+// with its path.
+TEST(SensorConfig, ValidateNamesEachBadField) {
+  auto message = [](auto mutate) -> std::string {
+    PipelineConfig c;
+    mutate(c.sensor);
+    try {
+      c.Validate();
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(message([](SensorConfig&) {}), "");
+  const std::vector<std::pair<std::string, std::function<void(SensorConfig&)>>> bad = {
+      {"sensor.depth_noise.sigma0_m", [](SensorConfig& s) { s.depth_noise.sigma0_m = 0.0; }},
+      {"sensor.depth_noise.quadratic_per_m",
+       [](SensorConfig& s) { s.depth_noise.quadratic_per_m = -1e-3; }},
+      {"sensor.depth_noise.z0_m", [](SensorConfig& s) { s.depth_noise.z0_m = NAN; }},
+      {"sensor.min_depth_m", [](SensorConfig& s) { s.min_depth_m = -0.1; }},
+      {"sensor.max_depth_m", [](SensorConfig& s) { s.max_depth_m = s.min_depth_m; }},
+      {"sensor.max_depth_m", [](SensorConfig& s) { s.max_depth_m = INFINITY; }},
+  };
+  for (const auto& [field, mutate] : bad) {
+    const std::string what = message(mutate);
+    EXPECT_EQ(what.rfind(field + ":", 0), 0u) << field << " -> '" << what << "'";
+  }
+  // The pipeline refuses it too.
+  PipelineConfig c;
+  c.sensor.max_depth_m = 0.0;
+  EXPECT_THROW(Pipeline(c, ClassMap::Preset("nyu40")), std::invalid_argument);
+}
+
+// Every stage reads the one sensor section: a range that ends before the kitchen's nearest
+// surface leaves the detector and the semantic planes empty-handed; the default range does not.
+TEST(Pipeline, EveryStageReadsTheSharedSensorRange) {
+  const auto seq = KitchenSequence(1);
+  Pipeline full(PipelineConfig{}, ClassMap::Preset("nyu40"), Eigen::Vector3d(0, 0, -1));
+  const FrameResult all = full.ProcessFrame(seq[0].frame, seq[0].labels);
+  EXPECT_FALSE(all.planes.empty());
+  EXPECT_FALSE(all.semantic_planes.empty());
+  EXPECT_FALSE(all.components.empty());
+  PipelineConfig near;
+  near.sensor.max_depth_m = 0.35;
+  Pipeline p(near, ClassMap::Preset("nyu40"), Eigen::Vector3d(0, 0, -1));
+  const FrameResult r = p.ProcessFrame(seq[0].frame, seq[0].labels);
+  EXPECT_TRUE(r.planes.empty());
+  EXPECT_TRUE(r.semantic_planes.empty());
+  EXPECT_TRUE(r.components.empty());
 }
 
 TEST(PipelineConfig, ValidatesNestedConfigs) {

@@ -1,1 +1,2 @@
-strux_add_test(NAME semantics_tests SOURCES semantics_test.cpp LIBS strux::semantics)
+strux_add_test(NAME semantics_tests SOURCES semantics_test.cpp semantic_planes_steps_test.cpp
+               LIBS strux::semantics)

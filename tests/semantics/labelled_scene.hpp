@@ -6,11 +6,11 @@
 
 #include <Eigen/Geometry>
 #include <map>
-#include <random>
 #include <vector>
 
 #include "strux/geometry/frame.hpp"
 #include "strux/geometry/plane.hpp"
+#include "strux/geometry/random.hpp"
 #include "strux/semantics/segmenter.hpp"
 #include "tests/common/analytic_scene.hpp"
 
@@ -56,14 +56,12 @@ inline LabelledFrame RenderLabelled(const Scene& scene, const PinholeCamera& cam
   if (posed) lf.frame.T_world_camera = T_world_camera;
   lf.labels.labels = Image<uint16_t>(cam.width, cam.height, 1, 0);
   lf.labels.confidence = Image<float>(cam.width, cam.height, 1, 1.0f);
-  std::mt19937 rng(static_cast<uint32_t>(index * 7 + 3));
-  std::uniform_real_distribution<double> uni(0.0, 1.0);
-  std::uniform_int_distribution<int> cls(1, 40);
+  Rng rng(index * 7 + 3);
   for (size_t i = 0; i < r.rect_index.size(); ++i) {
     if (r.rect_index[i] < 0) continue;
     int label = scene.rects[static_cast<size_t>(r.rect_index[i])].label;
-    if (label_noise > 0.0 && uni(rng) < label_noise) {
-      label = cls(rng);
+    if (label_noise > 0.0 && rng.Uniform() < label_noise) {
+      label = 1 + static_cast<int>(rng.Below(40));  // NYU40 ids 1..40
       lf.labels.confidence.data[i] = 0.4f;
     }
     lf.labels.labels.data[i] = static_cast<uint16_t>(label);

@@ -76,14 +76,16 @@ TEST(SemanticClass, NamesRoundTrip) {
 TEST(SemanticPlanesConfig, RejectsBadValues) {
   SemanticPlanesConfig c;
   EXPECT_NO_THROW(c.Validate());
-  c.stride_px = 0;
+  c.sample_angle_deg = 0.0;
   EXPECT_THROW(c.Validate(), std::invalid_argument);
   c = {};
   c.min_confidence = 1.5;
   EXPECT_THROW(c.Validate(), std::invalid_argument);
-  c = {};
-  c.max_depth_m = 0.1;
-  EXPECT_THROW(c.Validate(), std::invalid_argument);
+  // The depth range is the shared sensor's, validated by the extractor.
+  SensorConfig sensor;
+  sensor.max_depth_m = 0.1;
+  EXPECT_THROW(SemanticPlaneExtractor({}, ClassMap::Preset("nyu40"), sensor),
+               std::invalid_argument);
 }
 
 /// The kitchen seen by the camera: walls and floor come back as labelled planes close to the
@@ -191,6 +193,36 @@ TEST(SemanticPlaneExtractor, DeterministicForTheSameSeedSalt) {
   for (size_t i = 0; i < a.planes.size(); ++i) {
     EXPECT_EQ(a.planes[i].plane_cam.normal, b.planes[i].plane_cam.normal);
     EXPECT_EQ(a.planes[i].plane_cam.d, b.planes[i].plane_cam.d);
+  }
+}
+
+/// The same kitchen at 640 x 480 and at 1280 x 960 (same field of view): the angular sample
+/// grid is the same, so the same labelled planes come back with the same support (planes match
+/// by label, plane and centroid: the floor is two coplanar pieces around the table).
+TEST(SemanticPlaneExtractor, SamePlanesAtTwiceTheResolution) {
+  const auto scene = KitchenScene();
+  const auto pose = KitchenPose();
+  const PinholeCamera lo;  // 640 x 480, f = 525
+  const PinholeCamera hi = lo.Scaled(1280, 960);
+  const auto flo = RenderLabelled(scene, lo, pose);
+  const auto fhi = RenderLabelled(scene, hi, pose);
+  SemanticPlaneExtractor ex({}, ClassMap::Preset("nyu40"));
+  const auto a = ex.Extract(flo.labels, flo.frame.depth, lo, 3);
+  const auto b = ex.Extract(fhi.labels, fhi.frame.depth, hi, 3);
+  ASSERT_GE(a.planes.size(), 3u);
+  ASSERT_EQ(a.planes.size(), b.planes.size());
+  for (const auto& pa : a.planes) {
+    int matches = 0;
+    for (const auto& pb : b.planes) {
+      if (pb.label != pa.label || pb.plane_cam.AngleDeg(pa.plane_cam) > 1.0 ||
+          std::abs(pb.plane_cam.d - pa.plane_cam.d) > 0.02 ||
+          (pb.centroid_cam - pa.centroid_cam).norm() > 0.1)
+        continue;
+      ++matches;
+      EXPECT_NEAR(pb.segment_samples, pa.segment_samples, 0.05 * pa.segment_samples);
+      EXPECT_NEAR(pb.inlier_samples, pa.inlier_samples, 0.05 * pa.inlier_samples);
+    }
+    EXPECT_EQ(matches, 1) << ToString(pa.label) << " plane d " << pa.plane_cam.d;
   }
 }
 
