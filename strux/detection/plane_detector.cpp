@@ -23,7 +23,6 @@ bool Finite(double x) { return std::isfinite(x); }
 }  // namespace
 
 void PreprocessConfig::Validate() const {
-  Require(stride_px >= 1 && stride_px <= 64, "preprocess.stride_px", "must be in [1, 64]");
   Require(Finite(sample_angle_deg) && sample_angle_deg > 0.0 && sample_angle_deg <= 5.0,
           "preprocess.sample_angle_deg", "must be in (0, 5] degrees");
   Require(Finite(voxel_size_m) && voxel_size_m >= 0.0, "preprocess.voxel_size_m",
@@ -137,9 +136,7 @@ PlaneDetectionResult PlaneDetector::Detect(const DepthImage& depth, const Pinhol
   PlaneDetectionResult result;
   result.width = depth.width();
   result.height = depth.height();
-  result.stride_px = config_.method == Method::kOrganized
-                         ? camera.PixelsForAngle(config_.preprocess.sample_angle_deg)
-                         : config_.preprocess.stride_px;
+  result.stride_px = camera.PixelsForAngle(config_.preprocess.sample_angle_deg);
   if (depth.empty()) return result;
   result.planes = config_.method == Method::kOrganized
                       ? internal::DetectOrganized(depth, camera, config_.preprocess,

@@ -37,9 +37,6 @@ struct PlaneDetectionResult {
 /// (theta_min <= range <= theta_max: SensorConfig::min_depth_m, max_depth_m). Shared by both
 /// methods.
 struct PreprocessConfig {
-  /// Down-sampling: keep every stride_px-th pixel in u and v (1 = every pixel). RANSAC only;
-  /// the organized method samples by angle (sample_angle_deg).
-  int stride_px = 2;
   /// Down-sampling by angle: samples are this many degrees of view apart at the principal point
   /// (the stride in pixels is f tan(angle), rounded; 0.2183 deg = 2 px at f = 525 px). The same
   /// scene at any resolution with the same field of view gives the same sample grid.
@@ -54,7 +51,6 @@ struct PreprocessConfig {
   void Validate() const;
   template <class Self, class V>
   static void VisitFields(Self& self, V& v) {
-    v("stride_px", self.stride_px);
     v("sample_angle_deg", self.sample_angle_deg);
     v("voxel_size_m", self.voxel_size_m);
     v("euclidean_range", self.euclidean_range);

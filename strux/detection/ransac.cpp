@@ -1,5 +1,5 @@
 /// \file ransac.cpp
-/// The paper's geometric estimator: down-sampling (pixel stride, optional voxel grid), distance
+/// The paper's geometric estimator: down-sampling (angular stride, optional voxel grid), distance
 /// filtration, then iterated RANSAC plane extraction with least-squares refits (repeated while
 /// the inlier set grows), followed by a split of every plane's inliers into spatially connected
 /// pieces, each reported on the noise-weighted plane of its round. DetectRansac at the bottom
@@ -271,7 +271,7 @@ void RemoveAssigned(int round, RansacScratch& s) {
 RansacGrid SamplePoints(const DepthImage& depth, const PinholeCamera& camera,
                         const PreprocessConfig& pre, const SensorConfig& sensor, int pad,
                         RansacScratch& s) {
-  const int st = pre.stride_px;
+  const int st = camera.PixelsForAngle(pre.sample_angle_deg);
   RansacGrid grid;
   grid.width = (depth.width() + st - 1) / st;
   grid.height = (depth.height() + st - 1) / st;

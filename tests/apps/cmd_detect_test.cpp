@@ -371,12 +371,12 @@ TEST_F(DetectCommand, BadDatasetFailsWithMessage) {
 
 TEST_F(DetectCommand, ConfigFileErrorsAndDetectorSection) {
   const std::string cfg = tmp_.str() + "/pipeline.yaml";
-  WriteText(cfg, "detector:\n  method: ransac\n  preprocess: {stride_px: 5}\n");
+  WriteText(cfg, "detector:\n  method: ransac\n  preprocess: {sample_angle_deg: 0.5}\n");
   RunResult r = RunStrux(tmp_, Base() + " --config " + cfg);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string saved = Slurp(out_ + "/detect_config.yaml");
   EXPECT_NE(saved.find("method: ransac"), std::string::npos) << saved;
-  EXPECT_NE(saved.find("stride_px: 5"), std::string::npos) << saved;
+  EXPECT_NE(saved.find("sample_angle_deg: 0.5"), std::string::npos) << saved;
   // --method overrides the file.
   r = RunStrux(tmp_, Base() + " --config " + cfg + " --method organized");
   ASSERT_EQ(r.exit_code, 0) << r.err;

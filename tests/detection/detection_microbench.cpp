@@ -10,6 +10,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,7 +46,8 @@ void RunReal(benchmark::State& state, Method method, int stride) {
   }
   PlaneDetectorConfig cfg;
   cfg.method = method;
-  cfg.preprocess.stride_px = stride;
+  // The sampling angle of `stride` pixels at the redkitchen focal length (585 px).
+  cfg.preprocess.sample_angle_deg = std::atan(stride / 585.0) * 180.0 / M_PI;
   PlaneDetector detector(cfg);
   size_t i = 0, planes = 0;
   std::vector<double> cpu_ms;

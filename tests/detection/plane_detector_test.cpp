@@ -284,7 +284,6 @@ TEST(PlaneDetectorConfig, ValidateRejectsBadValues) {
     EXPECT_THROW(c.Validate(), std::invalid_argument);
     EXPECT_THROW(PlaneDetector{c}, std::invalid_argument);
   };
-  expect_bad([](PlaneDetectorConfig& c) { c.preprocess.stride_px = 0; });
   expect_bad([](PlaneDetectorConfig& c) { c.preprocess.voxel_size_m = -0.1; });
   expect_bad([](PlaneDetectorConfig& c) { c.organized.cell_size_samples = 1; });
   expect_bad([](PlaneDetectorConfig& c) { c.organized.cell_size_samples = 65; });
@@ -344,7 +343,7 @@ TEST(PlaneDetectorConfig, VisitFieldsCoversNestedConfigs) {
   auto has = [&](const std::string& n) {
     return std::find(v.names.begin(), v.names.end(), n) != v.names.end();
   };
-  for (const char* n : {"method", "preprocess", "organized", "ransac", "stride_px",
+  for (const char* n : {"method", "preprocess", "organized", "ransac", "sample_angle_deg",
                         "cell_size_samples", "min_inliers", "distance_threshold_m", "seed",
                         "weighted_refit", "refit_irls_passes", "refit_sigma_factor"}) {
     EXPECT_TRUE(has(n)) << n;

@@ -32,6 +32,13 @@ PinholeCamera SmallCamera() {
   return cam;
 }
 
+/// Down-sampling to every 2nd pixel of SmallCamera (2 px of view at f = 60 px).
+PreprocessConfig TwoPixelSampling() {
+  PreprocessConfig pre;
+  pre.sample_angle_deg = std::atan(2.0 / 60.0) * 180.0 / M_PI;
+  return pre;
+}
+
 /// Depth (mm) of `plane` (camera frame, canonical) along the ray of pixel (u, v); 0 when the ray
 /// misses it.
 uint16_t PlaneRaw(const PinholeCamera& cam, const Plane& plane, int u, int v) {
@@ -80,8 +87,7 @@ TEST(RansacSamplePoints, KeepsStridedValidPixelsInRangeBackprojected) {
     return u < 40 ? &far : &near;  // the left half beyond 6 m
   });
   depth.raw.data[20 * cam.width + 50] = 65535;  // a saturated pixel on the sampled grid
-  PreprocessConfig pre;
-  pre.stride_px = 2;
+  PreprocessConfig pre = TwoPixelSampling();
   const SensorConfig sensor;  // 0.3 .. 6 m
   RansacScratch s;
   const RansacGrid grid = SamplePoints(depth, cam, pre, sensor, /*pad=*/2, s);
@@ -118,7 +124,7 @@ TEST(RansacSamplePoints, EuclideanRangeFiltersOnDistance) {
   const PinholeCamera cam = SmallCamera();
   const Plane wall = PlaneCam({0, 0, -1}, 2.0);
   const DepthImage depth = Depth(cam, [&](int, int) { return &wall; });
-  PreprocessConfig pre;
+  PreprocessConfig pre = TwoPixelSampling();
   SensorConfig sensor;
   sensor.max_depth_m = 2.3;
   RansacScratch s;
@@ -139,7 +145,7 @@ TEST(RansacSamplePoints, VoxelGridKeepsFirstPointOfEveryVoxel) {
   const PinholeCamera cam = SmallCamera();
   const Plane floor = Floor();
   const DepthImage depth = Depth(cam, [&](int, int) { return &floor; });
-  PreprocessConfig pre;
+  PreprocessConfig pre = TwoPixelSampling();
   RansacScratch s;
   SamplePoints(depth, cam, pre, SensorConfig{}, 1, s);
   const double voxel = 0.25;
@@ -205,7 +211,7 @@ TEST(RansacFindBestHypothesis, FindsTheLargestPlane) {
     cfg.local_sampling_radius = local;
     RansacScratch s;
     const RansacGrid grid =
-        SamplePoints(depth, cam, PreprocessConfig{}, SensorConfig{}, cfg.connectivity_radius, s);
+        SamplePoints(depth, cam, TwoPixelSampling(), SensorConfig{}, cfg.connectivity_radius, s);
     Rng rng(42);
     const auto h = FindBestHypothesis(cfg, grid, rng, s);
     ASSERT_TRUE(h.has_value()) << "local " << local;
@@ -231,7 +237,7 @@ TEST(RansacFindBestHypothesis, NothingWhenThePoolOrTheBestPlaneIsTooSmall) {
   Rng rng(1);
   {
     RansacScratch s;
-    const RansacGrid grid = SamplePoints(FloorAndWall(cam), cam, PreprocessConfig{}, SensorConfig{},
+    const RansacGrid grid = SamplePoints(FloorAndWall(cam), cam, TwoPixelSampling(), SensorConfig{},
                                          cfg.connectivity_radius, s);
     const int npts = static_cast<int>(s.remaining.size());
     // The floor (60% of the pool) reaches half of a minimum of the whole pool...
@@ -244,7 +250,7 @@ TEST(RansacFindBestHypothesis, NothingWhenThePoolOrTheBestPlaneIsTooSmall) {
   // Without a plane, the best hypothesis holds a few percent of the pool: below half of a
   // minimum of the whole pool, though large enough for a minimum of 3 points.
   RansacScratch s;
-  const RansacGrid grid = SamplePoints(RandomDepths(cam), cam, PreprocessConfig{}, SensorConfig{},
+  const RansacGrid grid = SamplePoints(RandomDepths(cam), cam, TwoPixelSampling(), SensorConfig{},
                                        cfg.connectivity_radius, s);
   cfg.min_inliers = static_cast<int>(s.remaining.size());
   EXPECT_FALSE(FindBestHypothesis(cfg, grid, rng, s).has_value());
@@ -262,7 +268,7 @@ TEST(RansacRefineAndCollect, RefitRecoversThePlaneAndAllItsInliers) {
   const DepthImage depth = Depth(cam, [&](int, int) { return &floor; });
   RansacScratch s;
   RansacConfig cfg;
-  SamplePoints(depth, cam, PreprocessConfig{}, SensorConfig{}, cfg.connectivity_radius, s);
+  SamplePoints(depth, cam, TwoPixelSampling(), SensorConfig{}, cfg.connectivity_radius, s);
   const size_t npts = s.remaining.size();
   // A hypothesis tilted by 1 deg about an axis through the floor's centre: its far points lie
   // beyond the 2 cm threshold.
@@ -356,7 +362,7 @@ TEST(RansacSplitConnected, SplitsAtImageGapsAndDepthStepsAndReturnsFragments) {
   RansacConfig cfg;
   cfg.min_inliers = 20;
   const RansacGrid grid =
-      SamplePoints(depth, cam, PreprocessConfig{}, SensorConfig{}, cfg.connectivity_radius, s);
+      SamplePoints(depth, cam, TwoPixelSampling(), SensorConfig{}, cfg.connectivity_radius, s);
   // Every point is an inlier of this round (as if one plane had claimed them all).
   const int round = 3;
   s.inliers = s.remaining;

@@ -289,7 +289,7 @@ TEST(ConfigYaml, PlaneDetectorConfigRoundTrip) {
   using detection::PlaneDetectorConfig;
   PlaneDetectorConfig c;
   c.method = Method::kRansac;
-  c.preprocess.stride_px = 3;
+  c.preprocess.sample_angle_deg = 0.375;
   c.preprocess.euclidean_range = true;
   c.organized.merge_angle_deg = 12.5;
   c.organized.refine_boundaries = false;
@@ -299,7 +299,7 @@ TEST(ConfigYaml, PlaneDetectorConfigRoundTrip) {
   const auto back = ConfigFromYaml<PlaneDetectorConfig>(YAML::Load(text), "<string>");
   EXPECT_EQ(ConfigToYaml(back), text);
   EXPECT_EQ(back.method, Method::kRansac);
-  EXPECT_EQ(back.preprocess.stride_px, 3);
+  EXPECT_EQ(back.preprocess.sample_angle_deg, 0.375);
   EXPECT_TRUE(back.preprocess.euclidean_range);
   EXPECT_EQ(back.organized.merge_angle_deg, 12.5);
   EXPECT_FALSE(back.organized.refine_boundaries);
@@ -311,7 +311,8 @@ TEST(ConfigYaml, PlaneDetectorConfigRoundTrip) {
                 YAML::Load(ConfigToYaml(PlaneDetectorConfig{})), "x")),
             ConfigToYaml(PlaneDetectorConfig{}));
   try {
-    ConfigFromYaml<PlaneDetectorConfig>(YAML::Load("preprocess: {stride_px: 0}"), "cfg.yaml");
+    ConfigFromYaml<PlaneDetectorConfig>(YAML::Load("preprocess: {sample_angle_deg: 0}"),
+                                        "cfg.yaml");
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cfg.yaml: key 'preprocess': invalid value"),
