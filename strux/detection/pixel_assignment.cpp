@@ -22,8 +22,12 @@ struct Candidates {
 
 /// Assigns every free sample of cell c to the closest candidate within k sigma(z); the sample
 /// joins that region's stats and sample list. `reset` clears the cell's sample labels first.
+/// The cell's samples are summed per candidate in float (as the cells are) and merged into the
+/// regions' double PlaneStats once per cell.
 void AssignCellSamples(const SampleGrid& grid, const DepthNoiseModel& noise, float k, int c,
                        const Candidates& cand, bool reset, OrganizedScratch& s) {
+  CellSums acc[32];
+  for (int t = 0; t < cand.n; ++t) acc[t] = CellSums{0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
   const int i0 = grid.CellCol0(c), i1 = grid.CellCol1(c);
   for (int j = grid.CellRow0(c); j < grid.CellRow1(c); ++j) {
     const float yf = s.y_of_row[j];
@@ -41,15 +45,27 @@ void AssignCellSamples(const SampleGrid& grid, const DepthNoiseModel& noise, flo
         const float dist = std::abs(P[0] * x + P[1] * y + P[2] * z + P[3]);
         if (dist < best_d) {
           best_d = dist;
-          best = cand.region[t];
+          best = t;
         }
       }
       if (best < 0) continue;
-      Region& R = s.regions[best];
-      R.stats.Add(Eigen::Vector3d(x, y, z));
-      R.samples.push_back(j * grid.cols + i);
-      lrow[i] = best;
+      CellSums& a = acc[best];
+      a.n += 1.0f;
+      a.sx += x;
+      a.sy += y;
+      a.sz += z;
+      a.sxx += x * x;
+      a.sxy += x * y;
+      a.sxz += x * z;
+      a.syy += y * y;
+      a.syz += y * z;
+      a.szz += z * z;
+      s.regions[cand.region[best]].samples.push_back(j * grid.cols + i);
+      lrow[i] = cand.region[best];
     }
+  }
+  for (int t = 0; t < cand.n; ++t) {
+    if (acc[t].n > 0.0f) s.regions[cand.region[t]].stats.Merge(ToStats(acc[t]));
   }
 }
 
