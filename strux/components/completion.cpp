@@ -219,8 +219,15 @@ std::optional<ComponentRefit> RefitCompletedComponent(
       visit(planes[static_cast<size_t>(pi)].inlier_pixels);
     visit(component.completed_pixels);
   };
-  PlaneStats all;  // unweighted: the centroid, and the origin of the weighted sums
-  for_each_point([&](const Eigen::Vector3d& p) { all.Add(p); });
+  // Unweighted sums (the centroid, and the origin of the weighted sums): the geometric planes
+  // carry theirs, so only the completed pixels are back-projected for them.
+  PlaneStats all;
+  for (const int pi : component.plane_indices) all.Merge(planes[static_cast<size_t>(pi)].stats);
+  for (const int32_t px : component.completed_pixels) {
+    if (px < 0 || static_cast<size_t>(px) >= n_pix) continue;
+    const double z = depth.MetresAt(static_cast<size_t>(px));
+    if (z > 0.0) all.Add(camera.Backproject(px % W, px / W, z));
+  }
   if (all.count < 3.0) return std::nullopt;
   ComponentRefit out;
   out.centroid_cam = all.sum / all.count;

@@ -40,13 +40,16 @@ namespace strux::components {
 /// view gets the same verdicts; the depth noise model and range come from the shared
 /// SensorConfig.
 struct CompletionConfig {
-  bool enabled = true;                 ///< Run the completion (needs a segmentation).
-  double sigma_factor = 3.0;           ///< Band half-width in units of the depth noise sigma(z).
-  double min_band_m = 0.01;            ///< Band half-width floor, metres.
-  double max_band_m = 0.15;            ///< Band half-width ceiling, metres.
-  bool refit_planes = true;            ///< Refit the plane over inliers + added pixels.
-  double max_refit_angle_deg = 10.0;   ///< Keep the old plane if the refit turns more.
-  int refit_irls_passes = 1;           ///< Robust passes of the refit (0 = one weighted fit).
+  bool enabled = true;                ///< Run the completion (needs a segmentation).
+  double sigma_factor = 3.0;          ///< Band half-width in units of the depth noise sigma(z).
+  double min_band_m = 0.01;           ///< Band half-width floor, metres.
+  double max_band_m = 0.15;           ///< Band half-width ceiling, metres.
+  bool refit_planes = true;           ///< Refit the plane over inliers + added pixels.
+  double max_refit_angle_deg = 10.0;  ///< Keep the old plane if the refit turns more.
+  /// Robust passes of the refit (0 = one weighted fit). Every point already lies within the
+  /// completion band, so a pass removes almost nothing: 0 and 1 give identical frame-level
+  /// results on apartment / l_room / room, and 0 costs one pass over the points less.
+  int refit_irls_passes = 0;
   double refit_cut_sigmas = 2.5;       ///< A robust pass drops points beyond this many sigma(z).
   bool reject_free_top_walls = true;   ///< Run the free-top test on walls.
   double top_gap_angle_deg = 0.6548;   ///< Most ambiguous pixels crossed above the top edge, as
