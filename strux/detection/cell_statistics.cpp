@@ -185,12 +185,20 @@ void AccumulateCellSums(const SampleGrid& grid, OrganizedScratch& s) {
   }
 }
 
-bool SmallestEigen(const Eigen::Matrix3f& cf, float* l0_out, float* l1_out, Eigen::Vector3f* v) {
+bool SmallestEigen(const Eigen::Matrix3f& cf, float* l0_out, float* l1_out, Eigen::Vector3f* v,
+                   double max_l0, bool* above_limit) {
   const Eigen::Matrix3d c = cf.cast<double>();
   const double tr = c.trace();
   const double m2 = c(0, 0) * c(1, 1) - c(0, 1) * c(0, 1) + c(0, 0) * c(2, 2) - c(0, 2) * c(0, 2) +
                     c(1, 1) * c(2, 2) - c(1, 2) * c(1, 2);
   const double det = c.determinant();
+  if (above_limit) *above_limit = false;
+  // det / m2 (the first Newton step below) is a lower bound of the smallest eigenvalue: above
+  // max_l0 nothing else is needed.
+  if (m2 > 0.0 && det > max_l0 * m2) {
+    if (above_limit) *above_limit = true;
+    return false;
+  }
   if (!(tr > 0.0)) return false;
   // p(l) = det(C - l I) is convex and decreasing on [0, l0] (l0 <= trace / 3), so Newton from 0
   // approaches the smallest root from below without overshoot. Its first step from 0 is
@@ -240,17 +248,11 @@ bool FitSums(const CellSums& cc, Eigen::Vector3f* mean, Eigen::Vector3f* normal,
   cov(1, 0) = cov(0, 1);
   cov(2, 0) = cov(0, 2);
   cov(2, 1) = cov(1, 2);
-  if (max_mse < std::numeric_limits<float>::infinity()) {
-    // det / m2 is a lower bound of the smallest eigenvalue (the first Newton step from 0 in
-    // SmallestEigen): a cell above the limit cannot pass, whatever its eigenvector.
-    const Eigen::Matrix3d c = cov.cast<double>();
-    const double m2 = c(0, 0) * c(1, 1) - c(0, 1) * c(0, 1) + c(0, 0) * c(2, 2) -
-                      c(0, 2) * c(0, 2) + c(1, 1) * c(2, 2) - c(1, 2) * c(1, 2);
-    if (m2 > 0.0 && c.determinant() > max_mse * m2) return false;
-  }
   Eigen::Vector3f nrm;
   float l0 = 0.0f, l1 = 0.0f;
-  if (!SmallestEigen(cov, &l0, &l1, &nrm)) {
+  bool above_limit = false;
+  if (!SmallestEigen(cov, &l0, &l1, &nrm, max_mse, &above_limit)) {
+    if (above_limit) return false;  // cannot pass the planarity test, whatever its normal
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> es;
     es.computeDirect(cov);
     l0 = es.eigenvalues()(0);

@@ -115,8 +115,11 @@ void AccumulateCellSums(const SampleGrid& grid, OrganizedScratch& s);
 
 /// Smallest and second eigenvalue of a symmetric PSD 3x3 matrix and the unit eigenvector of the
 /// smallest, without trigonometry (Newton on the characteristic polynomial from 0, which
-/// converges monotonically to the smallest root). False when ill-conditioned.
-bool SmallestEigen(const Eigen::Matrix3f& cov, float* l0, float* l1, Eigen::Vector3f* v);
+/// converges monotonically to the smallest root). False when ill-conditioned, and false with
+/// *above_limit set (without solving) when the smallest eigenvalue certainly exceeds max_l0.
+bool SmallestEigen(const Eigen::Matrix3f& cov, float* l0, float* l1, Eigen::Vector3f* v,
+                   double max_l0 = std::numeric_limits<double>::infinity(),
+                   bool* above_limit = nullptr);
 
 /// Mean, normal (toward the camera), own-fit MSE and second eigenvalue of `sums`; `cov6`
 /// (optional) receives the covariance. False for fewer than 3 points, and (without solving)

@@ -84,7 +84,9 @@ struct OrganizedConfig {
   /// Region merging: maximum centroid-to-other-plane distance of two same-plane regions, metres.
   double region_merge_offset_m = 0.04;
   /// Region merging: depth-noise multiple added to region_merge_offset_m, at each centroid's
-  /// depth (far pieces of one plane disagree by more than a fixed distance).
+  /// depth (far pieces of one plane disagree by more than a fixed distance). 0.5 keeps 48/50
+  /// real redkitchen floors (1.0: 47/50); on six synth presets geometry-only F1 is 0.674 at 0.5
+  /// and 0.682 at 1.0, so the value is a compromise, not a tuned optimum.
   double region_merge_sigma_factor = 0.5;
   /// Region merging: also merge same-plane regions separated only by occluders in front of the
   /// plane (e.g. the floor seen on both sides of a chair).

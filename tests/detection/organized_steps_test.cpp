@@ -102,8 +102,6 @@ TEST(OrganizedSteps, SampleDepthFiltersInvalidAndOutOfRange) {
   EXPECT_FLOAT_EQ(p.s.z[4], 2.0f);
   EXPECT_FLOAT_EQ(p.s.x_of_col[1], static_cast<float>((2 - cam.cx) / cam.fx));
   // Euclidean range: a corner pixel at z = 5.9 m has |p| > 6 m.
-  depth.raw.data.back() = 5900;
-  SampleDepth(depth, cam, p.grid, p.sensor, true, p.s);
   const size_t last_sampled = static_cast<size_t>(p.grid.rows - 1) * p.grid.cols + p.grid.cols - 1;
   depth.raw.data[static_cast<size_t>(478) * cam.width + 638] = 5900;
   SampleDepth(depth, cam, p.grid, p.sensor, true, p.s);
@@ -169,7 +167,17 @@ TEST(OrganizedSteps, SmallestEigenMatchesEigensSolver) {
   // Zero matrix: no answer (the caller falls back to Eigen).
   float l0, l1;
   Eigen::Vector3f v;
-  EXPECT_FALSE(SmallestEigen(Eigen::Matrix3f::Zero(), &l0, &l1, &v));
+  bool above = true;
+  EXPECT_FALSE(SmallestEigen(Eigen::Matrix3f::Zero(), &l0, &l1, &v, 1.0, &above));
+  EXPECT_FALSE(above);
+  // A limit below the smallest eigenvalue (1e-4) is reported without solving; one above it
+  // solves as usual.
+  const Eigen::Matrix3f flat = Eigen::Vector3f(1e-2f, 1e-2f, 1e-4f).asDiagonal();
+  EXPECT_FALSE(SmallestEigen(flat, &l0, &l1, &v, 1e-6, &above));
+  EXPECT_TRUE(above);
+  EXPECT_TRUE(SmallestEigen(flat, &l0, &l1, &v, 1e-3, &above));
+  EXPECT_FALSE(above);
+  EXPECT_NEAR(l0, 1e-4f, 1e-7f);
 }
 
 TEST(OrganizedSteps, FitCellsMarksPlaneCellsPlanarAndSparseCellsNot) {
