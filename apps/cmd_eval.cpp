@@ -47,6 +47,7 @@ struct FloorOptions {
   int block = 100;
   int max_fit_frames = 200;
   int fit_block = 0;
+  double frame_refit_band_m = 0.0;
 };
 
 #ifdef STRUX_HAS_EVAL
@@ -109,6 +110,7 @@ void RunEvalFloor(const FloorOptions& o) {
   cfg.block_frames = o.block;
   cfg.max_fit_frames = o.max_fit_frames;
   cfg.fit_block_frames = o.fit_block;
+  cfg.frame_refit_band_m = o.frame_refit_band_m;
   cfg.reference = FromString<eval::FloorReference>(o.reference);
   cfg.Validate();
   std::vector<eval::FloorSequenceResult> results;
@@ -155,6 +157,11 @@ void RegisterEvalFloor(CLI::App* sub) {
       ->add_option("--fit-block", o->fit_block,
                    "Fit one reference floor per block of N frame indices (0: one for the "
                    "whole sequence)")
+      ->capture_default_str();
+  floor
+      ->add_option("--frame-refit-band-m", o->frame_refit_band_m,
+                   "Refit the reference floor to each frame's own depth within this band of it, "
+                   "metres (0: off); removes pose error from the score")
       ->capture_default_str();
   floor->callback([o]() {
 #ifdef STRUX_HAS_EVAL

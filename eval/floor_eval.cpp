@@ -175,6 +175,8 @@ void FloorEvalConfig::Validate() const {
   if (block_frames < 0) fail("block_frames must be >= 0");
   if (max_fit_frames < 1) fail("max_fit_frames must be >= 1");
   if (fit_block_frames < 0) fail("fit_block_frames must be >= 0");
+  if (!(frame_refit_band_m >= 0.0 && frame_refit_band_m <= 1.0))
+    fail("frame_refit_band_m must be in [0, 1] m");
 }
 
 FloorFrameResult EvaluateFloorFrame(const DepthImage& depth, const PinholeCamera& camera,
@@ -194,6 +196,15 @@ FloorFrameResult EvaluateFloorFrame(const DepthImage& depth, const PinholeCamera
   const double total = static_cast<double>(depth.width()) * depth.height();
   r.floor_fraction = total > 0 ? r.floor_pixels / total : 0.0;
   r.visible = !floors_cam.empty() && r.floor_fraction >= config.min_visible_fraction;
+  if (r.visible && config.frame_refit_band_m > 0.0) {
+    // The frame sees the floor by the sequence reference; it is scored on its own floor pixels.
+    const size_t min_samples = static_cast<size_t>(config.min_visible_fraction * total / 4.0);
+    if (const auto own =
+            RefitFloorToFrame(depth, camera, r.floor_cam, config.frame_refit_band_m, min_samples)) {
+      r.floor_cam = *own;
+      r.frame_refit = true;
+    }
+  }
   r.planes = BestPlaneMatch(planes_cam, r.floor_cam, config.angle_tol_deg, config.offset_tol_m);
   r.has_components = floor_components_cam.has_value();
   if (r.has_components) {

@@ -45,6 +45,8 @@ struct FloorEvalConfig {
   int fit_block_frames = 0;  ///< kFit: one reference per block of this many frame indices
                              ///< (0 = one for the whole sequence).
   FloorReference reference = FloorReference::kAuto;  ///< Ground truth or fitted.
+  double frame_refit_band_m = 0.0;  ///< > 0: score against the reference refitted to each
+                                    ///< frame's depth within this band (RefitFloorToFrame).
 
   /// Throws std::invalid_argument naming the field for a non-positive tolerance, a fraction
   /// outside [0, 1], a negative block size or max_fit_frames < 1.
@@ -59,6 +61,7 @@ struct FloorEvalConfig {
     v("max_fit_frames", self.max_fit_frames);
     v("fit_block_frames", self.fit_block_frames);
     v("reference", self.reference);
+    v("frame_refit_band_m", self.frame_refit_band_m);
   }
 };
 
@@ -70,6 +73,7 @@ struct FloorFrameResult {
   double floor_fraction = 0.0;  ///< floor_pixels / image pixels.
   bool visible = false;         ///< floor_fraction >= min_visible_fraction (and has_pose).
   Plane floor_cam;              ///< The reference floor in the camera frame (canonical).
+  bool frame_refit = false;     ///< floor_cam was refitted to this frame (frame_refit_band_m).
   PlaneMatch planes;            ///< Best of the frame's planes (planes.jsonl).
   bool has_components = false;  ///< components.jsonl exists and holds this frame.
   PlaneMatch components;        ///< Best of the frame's floor components (index into them).

@@ -275,6 +275,39 @@ inline size_t PixelsNearPlane(const DepthImage& depth, const PinholeCamera& came
   return n;
 }
 
+/// The plane that all of one frame's floor pixels give: the reference floor `floor_cam` of a
+/// sequence (camera frame, normal toward the camera) refitted to the frame's own depth. Pose
+/// errors of a few cm and 1-2 deg move a sequence-wide reference off the floor that the frame
+/// sees; this removes them, so that a detector is scored on what the frame's depth shows.
+/// Samples every 2nd pixel of every 2nd row within `band_m` of `floor_cam`; RANSAC for the plane
+/// within 5 deg of it with the most samples within 1.5 cm; least squares in bands of 3, 2 and
+/// 1.5 cm. Returns std::nullopt when fewer than `min_samples` samples are in the band or the refit
+/// moved more than 5 deg or `band_m` from `floor_cam` (then the sequence reference stands).
+inline std::optional<Plane> RefitFloorToFrame(const DepthImage& depth, const PinholeCamera& camera,
+                                              const Plane& floor_cam, double band_m,
+                                              size_t min_samples) {
+  std::vector<Eigen::Vector3d> pts;
+  const int w = depth.width(), h = depth.height();
+  for (int v = 0; v < h; v += 2) {
+    for (int u = 0; u < w; u += 2) {
+      const float z = depth.MetresAt(static_cast<size_t>(v) * w + u);
+      if (z <= 0.0f) continue;
+      const Eigen::Vector3d p = camera.Backproject(u, v, z);
+      if (std::abs(floor_cam.SignedDistance(p)) < band_m) pts.push_back(p);
+    }
+  }
+  if (pts.size() < std::max<size_t>(min_samples, 3)) return std::nullopt;
+  const Eigen::Vector3d axis = floor_cam.normal;
+  Plane fit = floor_cam;
+  if (floor_detail::RansacPlaneInCone(pts, axis, 5.0, 0.015, 300, 3, &fit) == 0)
+    return std::nullopt;
+  fit = floor_detail::RefinePlane(pts, fit, axis, {0.03, 0.02, 0.015});
+  const Plane a = fit.OrientedToward(Eigen::Vector3d::Zero());
+  const Plane b = floor_cam.OrientedToward(Eigen::Vector3d::Zero());
+  if (a.AngleDeg(b) > 5.0 || std::abs(a.d - b.d) > band_m) return std::nullopt;
+  return a;
+}
+
 /// The plane of a set that best matches a reference plane (both camera frame).
 struct PlaneMatch {
   int index = -1;          ///< Index of the best plane, -1 for an empty set.

@@ -131,6 +131,35 @@ TEST(FloorEval, FrameSeesTheFloorAndFindsItWithinTolerance) {
   EXPECT_FALSE(EvaluateFloorFrame(f.depth, f.camera, {floor_cam}, {}, std::nullopt, cfg).visible);
 }
 
+// A reference that a pose error moved 2.5 deg and 4 cm off the floor the frame sees is refitted
+// to the frame's own floor pixels; one that no floor pixel supports is not.
+TEST(FloorEval, FrameRefitRemovesThePoseErrorOfTheReference) {
+  const std::vector<RgbdFrame> frames = RenderWalk(1, {});
+  const RgbdFrame& f = frames[0];
+  const Plane floor_cam =
+      kFloorWorld.Transformed(f.T_world_camera->inverse()).OrientedToward(Eigen::Vector3d::Zero());
+  const Eigen::Vector3d n_off =
+      Eigen::AngleAxisd(2.5 * M_PI / 180.0, Eigen::Vector3d::UnitX()) * floor_cam.normal;
+  const Plane off{n_off, floor_cam.d + 0.04};
+  const auto own = RefitFloorToFrame(f.depth, f.camera, off, 0.10, 100);
+  ASSERT_TRUE(own.has_value());
+  EXPECT_LT(own->AngleDeg(floor_cam), 0.2);
+  EXPECT_LT(std::abs(own->d - floor_cam.d), 0.005);
+  const Plane far_below{floor_cam.normal, floor_cam.d + 1.0};
+  EXPECT_FALSE(RefitFloorToFrame(f.depth, f.camera, far_below, 0.10, 100).has_value());
+
+  // Scored against the refit, the true floor is found; against the moved reference it is not.
+  FloorEvalConfig cfg;
+  cfg.visible_band_m = 0.10;  // the moved reference must still see the frame's floor
+  EXPECT_FALSE(
+      EvaluateFloorFrame(f.depth, f.camera, {off}, {floor_cam}, std::nullopt, cfg).planes.within);
+  cfg.frame_refit_band_m = 0.10;
+  const FloorFrameResult r =
+      EvaluateFloorFrame(f.depth, f.camera, {off}, {floor_cam}, std::nullopt, cfg);
+  EXPECT_TRUE(r.frame_refit);
+  EXPECT_TRUE(r.planes.within);
+}
+
 TEST(FloorEval, SummaryCountsOnlyFramesThatSeeTheFloor) {
   std::vector<FloorFrameResult> frames(4);
   for (size_t i = 0; i < frames.size(); ++i) {
