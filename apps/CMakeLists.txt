@@ -1,5 +1,16 @@
 # The strux command-line tool: the only place with argv, files and printing.
 # Subcommands live in cmd_<name>.cpp; each registers itself through apps/commands.hpp.
+# strux::apps holds what the subcommands share (the --config loader, option parsing, the
+# segmenter factory, the runtime's dataset source and writers, the components run); it is
+# apps-internal and linked by the tool and by tests/apps.
+strux_add_library(NAME apps
+                  SOURCES config_loading.cpp option_parsing.cpp segmenter_factory.cpp
+                          detect_io.cpp components_run.cpp
+                  PUBLIC_DEPS strux::io strux::pipeline strux::labels CLI11::CLI11
+                              Threads::Threads)
+if(TARGET strux::onnx)
+  target_link_libraries(strux_apps PRIVATE strux::onnx)
+endif()
 add_executable(strux strux.cpp)
 foreach(cmd detect synth demo eval)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd}.cpp)
@@ -14,5 +25,5 @@ foreach(lib strux::io strux::detection strux::pipeline strux::synth strux::synth
     target_link_libraries(strux PRIVATE ${lib})
   endif()
 endforeach()
-target_link_libraries(strux PRIVATE CLI11::CLI11 fmt::fmt Threads::Threads)
+target_link_libraries(strux PRIVATE strux::apps CLI11::CLI11 fmt::fmt Threads::Threads)
 strux_target_warnings(strux)

@@ -1,6 +1,7 @@
+/// \file cmd_demo.cpp
 /// strux demo: renders a small synthetic apartment sequence (with label_pred/ and confidence/),
 /// reads it back through the TUM reader, runs the whole pipeline exactly as `strux detect
-/// --segmenter labels` does (RunComponentsDetect in apps/segmenter_options.hpp) and scores the
+/// --segmenter labels` does (RunComponentsDetect in apps/components_run.hpp) and scores the
 /// components against the exact ground truth with the metric of `strux eval frames` (strux::eval).
 #include <malloc.h>
 #include <stdlib.h>
@@ -17,7 +18,10 @@
 #include <vector>
 
 #include "apps/commands.hpp"
-#include "apps/segmenter_options.hpp"
+#include "apps/components_run.hpp"
+#include "apps/config_loading.hpp"
+#include "apps/detect_io.hpp"
+#include "apps/segmenter_factory.hpp"
 #include "eval/frame_eval.hpp"
 #include "eval/synth_eval.hpp"
 #include "io/components_writer.hpp"

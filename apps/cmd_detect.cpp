@@ -1,32 +1,29 @@
+/// \file cmd_detect.cpp
 /// strux detect: the geometric estimator (stage 1) on every selected frame of a dataset, written
 /// to DIR/planes.jsonl (one JSON object per frame); with --segmenter the whole pipeline, which
-/// adds DIR/components.jsonl and DIR/masks/ (apps/segmenter_options.hpp).
+/// adds DIR/components.jsonl and DIR/masks/ (apps/components_run.hpp). Both run on the pipeline
+/// runtime (strux/pipeline/runtime.hpp) with the dataset source and writers of
+/// apps/detect_io.hpp.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <cctype>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <deque>
-#include <fstream>
-#include <future>
 #include <memory>
-#include <optional>
-#include <sstream>
+#include <mutex>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "apps/commands.hpp"
-#include "apps/segmenter_options.hpp"
+#include "apps/components_run.hpp"
+#include "apps/config_loading.hpp"
+#include "apps/detect_io.hpp"
+#include "apps/option_parsing.hpp"
+#include "apps/segmenter_factory.hpp"
 #include "io/config_yaml.hpp"
 #include "io/dataset.hpp"
-#include "io/jsonl_writer.hpp"
-#include "strux/detection/plane_detector.hpp"
 
 namespace strux::apps {
 namespace {
@@ -46,37 +43,6 @@ struct DetectOptions {
   SegmenterOptions seg;  // --segmenter ...: the whole pipeline, components.jsonl too
 };
 
-/// Half-open frame range [first, last) from "A:B", "A:", ":B" or ":" (B clipped to `size`).
-std::pair<size_t, size_t> ParseFrameRange(const std::string& text, size_t size) {
-  if (text.empty()) return {0, size};
-  const auto colon = text.find(':');
-  auto parse = [&](const std::string& s, size_t fallback) -> size_t {
-    if (s.empty()) return fallback;
-    if (!std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); })) {
-      throw std::runtime_error("--frames '" + text + "': expected A:B with non-negative integers");
-    }
-    return static_cast<size_t>(std::stoull(s));
-  };
-  if (colon == std::string::npos) {
-    throw std::runtime_error("--frames '" + text + "': expected A:B (half-open, B optional)");
-  }
-  const size_t a = parse(text.substr(0, colon), 0);
-  const size_t b = std::min(parse(text.substr(colon + 1), size), size);
-  if (a >= b) {
-    throw std::runtime_error("--frames '" + text + "' selects no frame of the " +
-                             std::to_string(size) + "-frame sequence");
-  }
-  return {a, b};
-}
-
-Eigen::Vector4d ParseIntrinsics(const std::string& text) {
-  const std::vector<double> v = ParseNumberList("--intrinsics", text);
-  if (v.size() != 4) {
-    throw std::runtime_error("--intrinsics '" + text + "': expected fx,fy,cx,cy (4 numbers)");
-  }
-  return {v[0], v[1], v[2], v[3]};
-}
-
 /// The effective pipeline config: defaults, then --config (a pipeline YAML, or a legacy
 /// detector-only file: LoadPipelineConfig), then --method.
 pipeline::PipelineConfig LoadConfig(const DetectOptions& o) {
@@ -94,18 +60,36 @@ pipeline::PipelineConfig LoadConfig(const DetectOptions& o) {
   return cfg;
 }
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  auto mid = v.begin() + v.size() / 2;
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
-/// One-line progress bar on stderr (only when stderr is a terminal).
-class Progress {
+/// One-line progress bar on stderr (only when stderr is a terminal), advanced by each result,
+/// with the warnings of skipped frames on their own lines. Thread-safe: the threaded runtime
+/// reads frames (and warns) on another thread than the one that delivers the results.
+class Progress final : public pipeline::ResultSink {
  public:
-  Progress(bool enabled, size_t total) : enabled_(enabled), total_(total), start_(Clock::now()) {}
-  void Update(size_t done, bool force = false) {
+  /// `selected`: the frame indices of the run, in order (must outlive the bar).
+  Progress(bool enabled, const std::vector<size_t>& selected)
+      : enabled_(enabled), selected_(selected), start_(Clock::now()) {}
+  void OnResult(const RgbdFrame& frame, const pipeline::FrameResult&) override {
+    const auto k = std::lower_bound(selected_.begin(), selected_.end(), frame.index);
+    std::lock_guard<std::mutex> lock(mu_);
+    Draw(static_cast<size_t>(k - selected_.begin()) + 1, false);
+  }
+  /// Prints `line` (a warning) on its own line, clearing the bar first.
+  void Warn(const std::string& line) {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (enabled_ && shown_) std::fprintf(stderr, "\r\033[K");
+    std::fprintf(stderr, "%s\n", line.c_str());
+  }
+  /// Draws the full bar and ends its line.
+  void Finish() {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (!enabled_) return;
+    Draw(selected_.size(), true);
+    std::fprintf(stderr, "\n");
+  }
+
+ private:
+  /// The bar at `done` of the selected frames; at most every 100 ms unless `force`. Needs mu_.
+  void Draw(size_t done, bool force) {
     if (!enabled_) return;
     const auto now = Clock::now();
     if (!force && now - last_ < std::chrono::milliseconds(100)) return;
@@ -113,122 +97,74 @@ class Progress {
     const double s = std::chrono::duration<double>(now - start_).count();
     const double fps = s > 0 ? done / s : 0.0;
     constexpr int kWidth = 30;
-    const int filled = total_ ? static_cast<int>(kWidth * done / total_) : kWidth;
+    const size_t total = selected_.size();
+    const int filled = total ? static_cast<int>(kWidth * done / total) : kWidth;
     std::fprintf(stderr, "\r\033[K[%s%s] %zu/%zu  %.1f frames/s", std::string(filled, '#').c_str(),
-                 std::string(kWidth - filled, ' ').c_str(), done, total_, fps);
+                 std::string(kWidth - filled, ' ').c_str(), done, total, fps);
     std::fflush(stderr);
     shown_ = true;
   }
-  /// Clears the bar so that a warning can be printed on its own line.
-  void Clear() {
-    if (enabled_ && shown_) std::fprintf(stderr, "\r\033[K");
-  }
-  void Finish(size_t done) {
-    if (!enabled_) return;
-    Update(done, true);
-    std::fprintf(stderr, "\n");
-  }
 
- private:
+  std::mutex mu_;
   bool enabled_;
-  size_t total_;
+  const std::vector<size_t>& selected_;
   Clock::time_point start_;
   Clock::time_point last_{};
   bool shown_ = false;
 };
+
+/// Stage 1 only (no --segmenter): the runtime without a segmenter over every selected frame
+/// (no keyframe selection), writing DIR/planes.jsonl and DIR/detect_config.yaml.
+void RunPlanesDetect(const DetectOptions& o, const io::Dataset& dataset,
+                     const std::vector<size_t>& selected, pipeline::PipelineConfig cfg) {
+  cfg.keyframes = pipeline::KeyframeConfig{};  // planes.jsonl has a record per selected frame
+  pipeline::Pipeline pipe(cfg, semantics::ClassMap::Preset("nyu40"));
+  PlanesSink planes(o.out_dir);
+  // The effective configuration (the sensor and the detector: a pipeline YAML), loadable again
+  // with --config; under its final name only when the run succeeds (as planes.jsonl).
+  PendingTextFile config_file(o.out_dir, "detect_config.yaml",
+                              "# strux detect --dataset " + o.dataset + "\n" +
+                                  io::ConfigToYaml(cfg.sensor, "sensor") +
+                                  io::ConfigToYaml(cfg.detector, "detector"));
+  Progress progress(!o.quiet && ::isatty(::fileno(stderr)) == 1, selected);
+  DatasetSource source(dataset, selected, [&progress](const std::string& w) { progress.Warn(w); });
+  pipeline::Runtime runtime(pipe, /*segmenter=*/nullptr, {&planes, &progress});
+  const auto start = Clock::now();
+  RunToEnd(runtime, source, o.seg.sync);
+  progress.Finish();
+  const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  const std::vector<double>& times_ms = planes.detect_ms();
+  if (times_ms.empty()) {
+    throw std::runtime_error("no frame of " + dataset.Describe() + " could be processed (" +
+                             std::to_string(source.skipped()) + " skipped); " +
+                             planes.final_path() + " not written");
+  }
+  const std::string out_path = planes.Commit();
+  config_file.Commit();
+  if (!o.quiet) {
+    std::printf(
+        "strux detect: %zu frames processed, %zu skipped, median %.2f ms/frame (estimator), "
+        "%.1f frames/s end-to-end -> %s\n",
+        times_ms.size(), source.skipped(), MedianOf(times_ms),
+        wall_s > 0 ? selected.size() / wall_s : 0.0, out_path.c_str());
+  }
+}
 
 void RunDetect(const DetectOptions& o) {
   io::DatasetOptions dopt;
   if (!o.intrinsics.empty()) dopt.intrinsics = ParseIntrinsics(o.intrinsics);
   if (o.depth_scale != 0.0) dopt.depth_scale = o.depth_scale;
   dopt.load_color = o.seg.segmenter == "onnx";  // the estimator (and labels) need depth only
-  const pipeline::PipelineConfig pipeline_cfg = LoadConfig(o);
-  const detection::PlaneDetectorConfig& cfg = pipeline_cfg.detector;
+  const pipeline::PipelineConfig cfg = LoadConfig(o);
   const auto dataset = io::OpenDataset(o.dataset, dopt);
   if (o.stride == 0) throw std::runtime_error("--stride must be >= 1");
   const auto [first, last] = ParseFrameRange(o.frames, dataset->size());
   std::vector<size_t> selected;
   for (size_t i = first; i < last; i += o.stride) selected.push_back(i);
-  if (!o.seg.segmenter.empty()) {  // the whole pipeline: planes.jsonl + components.jsonl
-    RunComponentsDetect(*dataset, selected, pipeline_cfg, o.seg, o.out_dir, o.quiet);
-    return;
-  }
-
-  detection::PlaneDetector detector(cfg, pipeline_cfg.sensor);
-  io::JsonlWriter writer(o.out_dir, "planes.jsonl");
-  // The effective configuration (the sensor and the detector: a pipeline YAML), loadable again
-  // with --config; under its final name only when the run succeeds (as planes.jsonl).
-  PendingTextFile config_file(o.out_dir + "/detect_config.yaml",
-                              "# strux detect --dataset " + o.dataset + "\n" +
-                                  io::ConfigToYaml(pipeline_cfg.sensor, "sensor") +
-                                  io::ConfigToYaml(cfg, "detector"));
-
-  Progress progress(!o.quiet && ::isatty(::fileno(stderr)) == 1, selected.size());
-  std::vector<double> times_ms;
-  size_t skipped = 0;
-  const auto start = Clock::now();
-  // Frames are decoded ahead on worker threads (Read is const and thread-safe) so that image
-  // decoding, which costs more than the estimator, overlaps with detection.
-  const size_t window = std::max(1u, std::min(3u, std::thread::hardware_concurrency()));
-  std::deque<std::future<RgbdFrame>> ahead;
-  size_t next = 0;
-  auto refill = [&] {
-    while (next < selected.size() && ahead.size() < window) {
-      const size_t i = selected[next++];
-      ahead.push_back(std::async(std::launch::async, [&dataset, i] { return dataset->Read(i); }));
-    }
-  };
-  for (size_t k = 0; k < selected.size(); ++k) {
-    const size_t i = selected[k];
-    refill();
-    std::future<RgbdFrame> pending = std::move(ahead.front());
-    ahead.pop_front();
-    RgbdFrame frame;
-    detection::PlaneDetectionResult result;
-    double ms = 0.0;
-    try {
-      frame = pending.get();
-      refill();
-      const auto t0 = Clock::now();
-      result = detector.Detect(frame.depth, frame.camera);
-      ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    } catch (const io::BadFrameError& e) {
-      progress.Clear();
-      std::fprintf(stderr, "strux detect: warning: skipping frame %zu: %s\n", i, e.what());
-      ++skipped;
-      continue;
-    } catch (const std::invalid_argument& e) {
-      progress.Clear();
-      std::fprintf(stderr, "strux detect: warning: skipping frame %zu (%s): %s\n", i,
-                   frame.depth_name.c_str(), e.what());
-      ++skipped;
-      continue;
-    }
-    io::PlanesRecord rec;
-    rec.frame = i;
-    rec.timestamp = frame.timestamp;
-    rec.time_ms = ms;
-    rec.planes = &result.planes;
-    rec.T_world_camera = frame.T_world_camera;
-    writer.Write(io::PlanesRecordJson(rec));
-    times_ms.push_back(ms);
-    progress.Update(k + 1);
-  }
-  progress.Finish(selected.size());
-  const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-  if (times_ms.empty()) {
-    throw std::runtime_error("no frame of " + dataset->Describe() + " could be processed (" +
-                             std::to_string(skipped) + " skipped); " + writer.final_path() +
-                             " not written");
-  }
-  const std::string out_path = writer.Commit();
-  config_file.Commit();
-  if (!o.quiet) {
-    std::printf(
-        "strux detect: %zu frames processed, %zu skipped, median %.2f ms/frame (estimator), "
-        "%.1f frames/s end-to-end -> %s\n",
-        times_ms.size(), skipped, Median(times_ms), wall_s > 0 ? selected.size() / wall_s : 0.0,
-        out_path.c_str());
+  if (o.seg.segmenter.empty()) {
+    RunPlanesDetect(o, *dataset, selected, cfg);
+  } else {  // the whole pipeline: planes.jsonl + components.jsonl
+    RunComponentsDetect(*dataset, selected, cfg, o.seg, o.out_dir, o.quiet);
   }
 }
 

@@ -3,6 +3,7 @@
 #include <malloc.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -91,6 +92,40 @@ void RunSynth(const SynthOptions& o, const CLI::App& cmd) {
       s.frames, desc.name.c_str(), static_cast<unsigned long long>(cfg.seed), s.dir.c_str(),
       s.scene.surfaces.size(), s.scene.components.size(), s.scene.rooms.size(), s.median_render_ms,
       s.total_s);
+  if (!s.drifted.T_world_camera.empty()) {
+    const size_t last = s.drifted.T_world_camera.size() - 1;
+    std::printf(
+        "drifted poses in %s/drifted/groundtruth.txt (after %.2f m: %.3f m, yaw %.2f deg, tilt "
+        "%.2f deg); run strux detect --dataset tum:%s/drifted, evaluate against %s\n",
+        s.dir.c_str(), s.drifted.walked_m[last], s.drifted.trans_error_m[last].norm(),
+        s.drifted.yaw_error_rad[last] * 180.0 / M_PI, s.drifted.tilt_error_rad[last] * 180.0 / M_PI,
+        s.dir.c_str(), s.dir.c_str());
+  }
+}
+
+/// --max-roll-deg / --max-pitch-deg (TrajectoryConfig) and the --drift-* pose drift options
+/// (PoseDriftConfig; DIR/drifted/, synth/sequence.hpp).
+void AddTiltAndDriftOptions(CLI::App& cmd, synth::SynthConfig& config) {
+  cmd.add_option("--max-roll-deg", config.trajectory.max_roll_deg,
+                 "Hand-held tilt: the roll sweeps smoothly over [-A, A] degrees (0 = off)")
+      ->check(CLI::Range(0.0, 90.0))
+      ->capture_default_str();
+  cmd.add_option("--max-pitch-deg", config.trajectory.max_pitch_deg,
+                 "Hand-held tilt: the pitch sweeps smoothly over [-A, A] degrees (0 = off)")
+      ->check(CLI::Range(0.0, 80.0))
+      ->capture_default_str();
+  cmd.add_option("--drift-cm-per-m", config.pose_drift.trans_cm_per_m,
+                 "Pose drift: translation error grows by up to X cm per metre walked; writes "
+                 "DIR/drifted/ (poses for strux detect --dataset tum:DIR/drifted), DIR keeps "
+                 "the exact ground truth")
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--drift-yaw-deg-per-m", config.pose_drift.yaw_deg_per_m,
+                 "Pose drift: yaw error grows by up to X degrees per metre walked (DIR/drifted/)")
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--drift-tilt-deg-per-m", config.pose_drift.tilt_deg_per_m,
+                 "Pose drift: tilt error (about a horizontal axis) grows by up to X degrees per "
+                 "metre walked (DIR/drifted/)")
+      ->check(CLI::NonNegativeNumber);
 }
 
 }  // namespace
@@ -99,9 +134,9 @@ void RegisterSynth(CLI::App& app) {
   auto opts = std::make_shared<SynthOptions>();
   CLI::App* cmd = app.add_subcommand(
       "synth", "Render a synthetic RGB-D building sequence (TUM layout + ground truth)");
-  cmd->add_option("--preset", opts->preset,
-                  "Scene preset: room, apartment, l_room, corridors, curved, glass")
-      ->capture_default_str();
+  std::string names;
+  for (const auto& n : synth::PresetNames()) names += (names.empty() ? "" : ", ") + n;
+  cmd->add_option("--preset", opts->preset, "Scene preset: " + names)->capture_default_str();
   cmd->add_option("--scene", opts->scene_file, "User scene description (YAML or JSON)")
       ->excludes(cmd->get_option("--preset"));
   cmd->add_option("--seed", opts->config.seed, "Seed (scene variation, path, noise)")
@@ -136,6 +171,7 @@ void RegisterSynth(CLI::App& app) {
       ->check(CLI::Range(1.0, 179.0));
   cmd->add_option("--speed", opts->config.trajectory.speed_mps, "Walking speed, m/s")
       ->capture_default_str();
+  AddTiltAndDriftOptions(*cmd, opts->config);
   cmd->add_option("--depth-bias", opts->depth_bias,
                   "Systematic depth error: none, kinect (a few cm at 4-5 m and toward the "
                   "corners), strong; the --bias-* options override its fields")

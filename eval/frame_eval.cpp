@@ -56,12 +56,18 @@ Counts EvaluateFrame(const std::vector<GtView>& gt, const Image<int>& gt_compone
   });
   std::vector<int> gt_taken(gt.size(), 0);
   std::vector<int> det_credit(detections.size(), 0), det_dontcare(detections.size(), 0);
+  // A detection matching an evaluated component that another detection already took is a
+  // duplicate: a false positive unless it is credited with another component.
+  std::vector<int> det_duplicate(detections.size(), 0);
   for (const Pair& p : pairs) {
     if (dont_care[p.gt]) {
       det_dontcare[p.det] = 1;
       continue;
     }
-    if (gt_taken[p.gt]) continue;
+    if (gt_taken[p.gt]) {
+      det_duplicate[p.det] = 1;
+      continue;
+    }
     gt_taken[p.gt] = 1;
     det_credit[p.det] = 1;
   }
@@ -73,7 +79,7 @@ Counts EvaluateFrame(const std::vector<GtView>& gt, const Image<int>& gt_compone
   }
   // Detections lying mostly on curved facets: no plane test applies there.
   for (size_t d = 0; d < detections.size(); ++d) {
-    if (det_credit[d] || det_dontcare[d]) continue;
+    if (det_credit[d] || det_dontcare[d] || det_duplicate[d]) continue;
     const auto mp = mask_pixels.find(detections[d].mask_id);
     if (mp == mask_pixels.end()) continue;
     long on_curved = 0;
@@ -87,6 +93,8 @@ Counts EvaluateFrame(const std::vector<GtView>& gt, const Image<int>& gt_compone
   for (size_t d = 0; d < detections.size(); ++d) {
     if (det_credit[d])
       ++c.tp_det;
+    else if (det_duplicate[d])
+      ++c.fp;
     else if (det_dontcare[d])
       ++c.ignored;
     else

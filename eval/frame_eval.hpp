@@ -7,7 +7,9 @@
 /// are within angle_tol_deg, the camera-frame offsets within offset_tol_m, and the detection's
 /// mask covers at least min_coverage of the component's visible pixels. Each component is
 /// credited to at most one detection (highest coverage first); one detection may be credited
-/// with several coplanar components (the wall either side of a door).
+/// with several coplanar components (the wall either side of a door). A detection that matches
+/// only components already credited to other detections is a duplicate: a false positive (also
+/// when it matches a don't-care component too; the rule below does not excuse duplicates).
 ///
 /// "Don't care" components (as the ignore regions of detection benchmarks): components with
 /// fewer than max(min_visible_pixels, min_visible_fraction x image pixels) visible pixels, and

@@ -361,11 +361,16 @@ std::vector<std::pair<StampedFile, StampedFile>> ReadAssociations(const std::str
   return out;
 }
 
-/// TUM intrinsics by Freiburg camera, from the folder name.
-PinholeCamera TumCamera(const std::string& dir) {
+/// The last component of `dir` (a trailing slash ignored), lower case.
+std::string FolderName(const std::string& dir) {
   fs::path p = fs::path(dir).lexically_normal();
   if (p.filename().empty()) p = p.parent_path();
-  const std::string name = Lower(p.filename().string());
+  return Lower(p.filename().string());
+}
+
+/// TUM intrinsics by Freiburg camera, from the folder name.
+PinholeCamera TumCamera(const std::string& dir) {
+  const std::string name = FolderName(dir);
   auto has = [&](const char* a, const char* b) {
     return name.find(a) != std::string::npos || name.find(b) != std::string::npos;
   };
@@ -373,6 +378,15 @@ PinholeCamera TumCamera(const std::string& dir) {
   if (has("freiburg2", "fr2")) return {520.9, 521.0, 325.1, 249.7, 640, 480};
   if (has("freiburg3", "fr3")) return {535.4, 539.2, 320.1, 247.6, 640, 480};
   return {525.0, 525.0, 319.5, 239.5, 640, 480};
+}
+
+/// True for a TUM RGB-D benchmark sequence folder as published: rgbd_dataset_freiburg1_*,
+/// rgbd_dataset_freiburg2_* or rgbd_dataset_freiburg3_* (any case).
+bool IsFreiburgSequence(const std::string& dir) {
+  static const std::string kPrefix = "rgbd_dataset_freiburg";
+  const std::string name = FolderName(dir);
+  return name.size() > kPrefix.size() && name.compare(0, kPrefix.size(), kPrefix) == 0 &&
+         name[kPrefix.size()] >= '1' && name[kPrefix.size()] <= '3';
 }
 
 /// The camera of a strux synth `intrinsics.txt` ("fx fy cx cy width height" in pixels, '#'
@@ -427,6 +441,36 @@ std::optional<std::string> FindTrajectory(const std::string& dir) {
   return std::nullopt;
 }
 
+/// Gives `frames` their poses from the folder's trajectory (FindTrajectory), if any. Returns
+/// true when some frame got a pose from groundtruth.txt (TUM's motion-capture ground truth).
+bool ApplyTrajectory(const std::string& dir, std::vector<FrameEntry>& frames) {
+  const auto gt_path = FindTrajectory(dir);
+  if (!gt_path) return false;
+  const Trajectory traj = ReadTumTrajectory(*gt_path);
+  const bool mocap = fs::path(*gt_path).filename() == "groundtruth.txt";
+  bool posed = false;
+  for (auto& e : frames) {
+    InterpolatedPose p = InterpolatePose(traj, e.timestamp);
+    e.T_world_camera = p.T_world_camera;
+    e.pose_problem = p.problem;
+    e.pose_problem_file = traj.path;
+    posed = posed || (mocap && e.T_world_camera.has_value());
+  }
+  return posed;
+}
+
+/// Gravity in the motion-capture frame of the TUM RGB-D benchmark's groundtruth.txt (Freiburg 1,
+/// 2 and 3 sequences). The benchmark's file-format page gives the pose of the colour camera
+/// "with respect to the world origin as defined by the motion capture system"
+/// (https://cvg.cit.tum.de/data/datasets/rgbd-dataset/file_formats) and does not name the axes.
+/// The published trajectories show a z-up frame in all three setups: the first poses of
+/// fr1/xyz, fr2/xyz and fr3/long_office_household have the camera's x axis within 1.4-4 deg of
+/// the x-y plane, the optical axis 28-30 deg below it (looking down at the desk) and the camera
+/// 1.4-1.7 m above z = 0; other projects convert this ground truth as z-up. An assumption from
+/// the data rather than a documented fact: a gravity.txt beats it and
+/// DatasetOptions::tum_mocap_gravity turns it off.
+Eigen::Vector3d TumMocapGravity() { return Eigen::Vector3d(0.0, 0.0, -1.0); }
+
 std::unique_ptr<Dataset> OpenTumLayout(const std::string& kind, const std::string& dir,
                                        const DatasetOptions& options) {
   CheckFolder(dir);
@@ -474,17 +518,14 @@ std::unique_ptr<Dataset> OpenTumLayout(const std::string& kind, const std::strin
     throw BadDatasetError(dir, "neither associations.txt nor depth.txt (+ rgb.txt) found");
   }
 
-  if (const auto gt_path = FindTrajectory(dir)) {
-    const Trajectory traj = ReadTumTrajectory(*gt_path);
-    for (auto& e : frames) {
-      InterpolatedPose p = InterpolatePose(traj, e.timestamp);
-      e.T_world_camera = p.T_world_camera;
-      e.pose_problem = p.problem;
-      e.pose_problem_file = traj.path;
-    }
-  }
+  const bool posed_by_groundtruth = ApplyTrajectory(dir, frames);
   std::optional<Eigen::Vector3d> gravity;
-  if (fs::exists(root / "gravity.txt")) gravity = ReadGravity((root / "gravity.txt").string());
+  if (fs::exists(root / "gravity.txt")) {
+    gravity = ReadGravity((root / "gravity.txt").string());
+  } else if (kind == "tum" && options.tum_mocap_gravity && posed_by_groundtruth &&
+             IsFreiburgSequence(dir)) {
+    gravity = TumMocapGravity();
+  }
 
   // intrinsics.txt (written by strux synth) beats the folder-name guess; --intrinsics beats
   // both (applied in Finish).

@@ -21,6 +21,9 @@ struct DatasetOptions {
   double max_time_diff_s = 0.02;              ///< TUM colour/depth association tolerance, s.
   bool load_color = true;                     ///< Decode colour images (false: depth only).
   bool check_depth = true;  ///< Reject frames without valid depth or with an implausible scale.
+  bool tum_mocap_gravity = true;  ///< tum: TUM RGB-D Freiburg 1/2/3 sequences posed by their
+                                  ///< groundtruth.txt (motion-capture frame, z up) and without
+                                  ///< gravity.txt get gravity (0, 0, -1) (see dataset.cpp).
 };
 
 /// A sequence of RGB-D frames, read lazily.
@@ -34,7 +37,9 @@ class Dataset {
   virtual RgbdFrame Read(size_t index) const = 0;
   /// Nominal intrinsics of the depth images.
   virtual PinholeCamera Camera() const = 0;
-  /// Unit gravity direction in the world frame of the poses, when the dataset defines one.
+  /// Unit gravity direction in the world frame of the poses, when the dataset defines one
+  /// (gravity.txt, gravity-direction.txt, ScanNet's z-up frame, TUM RGB-D's motion-capture
+  /// frame). It holds for posed frames only: a frame without a pose has no world frame.
   virtual std::optional<Eigen::Vector3d> GravityWorld() const { return std::nullopt; }
   /// Human-readable description, e.g. "tum:/data/fr1_desk (573 frames)".
   virtual std::string Describe() const = 0;

@@ -28,12 +28,14 @@ enum class SemanticClass : uint8_t {
   kNone = 0,      ///< No depth / nothing seen.
   kWall = 1,      ///< Building wall.
   kFloor = 2,     ///< Building floor.
-  kCabinet = 3,   ///< Cupboards, shelves.
+  kCabinet = 3,   ///< Cupboards, kitchen cabinets (lower, upper, tall units).
   kBed = 4,       ///< Bed, sofa-like low boxes.
   kChair = 5,     ///< Chairs, stools.
   kTable = 7,     ///< Tables, desks.
   kDoor = 8,      ///< Closed door leaves.
   kWindow = 9,    ///< Glass (renders no depth).
+  kCounter = 12,  ///< Kitchen counter tops.
+  kShelves = 15,  ///< Bookcases and wall shelves (boards and side panels).
   kCeiling = 22,  ///< Building ceiling.
   kOther = 40,    ///< Anything else.
 };
@@ -166,7 +168,7 @@ FrameMatchResult MatchPlanesToGroundTruth(const GroundTruthScene& scene,
 namespace strux {
 template <>
 struct EnumNames<synth::SemanticClass> {
-  static constexpr std::array<std::pair<synth::SemanticClass, const char*>, 11> kTable{{
+  static constexpr std::array<std::pair<synth::SemanticClass, const char*>, 13> kTable{{
       {synth::SemanticClass::kNone, "none"},
       {synth::SemanticClass::kWall, "wall"},
       {synth::SemanticClass::kFloor, "floor"},
@@ -176,6 +178,8 @@ struct EnumNames<synth::SemanticClass> {
       {synth::SemanticClass::kTable, "table"},
       {synth::SemanticClass::kDoor, "door"},
       {synth::SemanticClass::kWindow, "window"},
+      {synth::SemanticClass::kCounter, "counter"},
+      {synth::SemanticClass::kShelves, "shelves"},
       {synth::SemanticClass::kCeiling, "ceiling"},
       {synth::SemanticClass::kOther, "other"},
   }};

@@ -3,102 +3,16 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "synth/random.hpp"
+#include "synth/preset_builder.hpp"
 
 namespace strux::synth {
 
 namespace {
 
-using Eigen::Vector2d;
-using Eigen::Vector3d;
-using V2 = Vector2d;
-
-/// Small helpers to write presets compactly.
-struct PresetBuilder {
-  SceneDescription d;
-  Rng rng;
-  Vector3d wall_color;
-
-  PresetBuilder(const std::string& name, uint64_t seed) : rng(seed * 7919 + name.size()) {
-    d.name = name;
-    d.seed = seed;
-    d.ceiling_height_m = rng.Uniform(2.5, 3.0);
-    static const Vector3d kPalette[] = {{0.86, 0.84, 0.78},
-                                        {0.80, 0.84, 0.86},
-                                        {0.88, 0.80, 0.72},
-                                        {0.78, 0.84, 0.76},
-                                        {0.90, 0.88, 0.86}};
-    wall_color = kPalette[rng.Index(5)];
-  }
-  Vector3d Tint(const Vector3d& c, double amount = 0.06) {
-    return (c + Vector3d(rng.Uniform(-amount, amount), rng.Uniform(-amount, amount),
-                         rng.Uniform(-amount, amount)))
-        .cwiseMax(0.05)
-        .cwiseMin(0.98);
-  }
-  WallSpec& Wall(const V2& a, const V2& b) {
-    WallSpec w;
-    w.from = a;
-    w.to = b;
-    w.color = Tint(wall_color, 0.03);
-    d.walls.push_back(w);
-    return d.walls.back();
-  }
-  static void Door(WallSpec& w, double offset, double width = 0.9, double top = 2.05) {
-    w.openings.push_back({"door", offset, width, 0.0, top});
-  }
-  static void Window(WallSpec& w, double offset, double width = 1.2, double bottom = 0.9,
-                     double top = 2.1) {
-    w.openings.push_back({"window", offset, width, bottom, top});
-  }
-  /// Closed polygon of walls through `pts` (in order).
-  void WallLoop(const std::vector<V2>& pts) {
-    for (size_t i = 0; i < pts.size(); ++i) Wall(pts[i], pts[(i + 1) % pts.size()]);
-  }
-  RoomSpec& Room(const std::string& name, const std::string& type, std::vector<V2> floor) {
-    RoomSpec r;
-    r.name = name;
-    r.type = type;
-    r.floor = std::move(floor);
-    const int kind = rng.Index(3);
-    r.floor_material = kind == 0 ? Material::kTiles : Material::kWood;
-    r.floor_color = kind == 0 ? Tint(Vector3d(0.70, 0.68, 0.62)) : Tint(Vector3d(0.55, 0.38, 0.24));
-    d.rooms.push_back(r);
-    return d.rooms.back();
-  }
-  static std::vector<V2> Rect(double x0, double y0, double x1, double y1) {
-    return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-  }
-  void Box(SemanticClass cls, const Vector3d& center, const Vector3d& size, double yaw_deg,
-           Material mat, const Vector3d& color) {
-    d.boxes.push_back({cls, center, size, yaw_deg, mat, Tint(color)});
-  }
-  /// A table: top slab and four legs, centred at (x, y).
-  void Table(double x, double y, double yaw_deg, double w = 1.2, double dpt = 0.8,
-             double h = 0.75) {
-    const Vector3d wood(0.62, 0.45, 0.30);
-    Box(SemanticClass::kTable, {x, y, h - 0.02}, {w, dpt, 0.04}, yaw_deg, Material::kWood, wood);
-    const double c = std::cos(yaw_deg * M_PI / 180), s = std::sin(yaw_deg * M_PI / 180);
-    for (int i = 0; i < 4; ++i) {
-      const double lx = (i & 1 ? 1 : -1) * (w / 2 - 0.06), ly = (i & 2 ? 1 : -1) * (dpt / 2 - 0.06);
-      Box(SemanticClass::kTable, {x + c * lx - s * ly, y + s * lx + c * ly, (h - 0.04) / 2},
-          {0.05, 0.05, h - 0.04}, yaw_deg, Material::kWood, wood);
-    }
-  }
-  /// A tall cupboard with its back against a wall, front facing `yaw_deg` + 90 degrees.
-  void Cupboard(double x, double y, double yaw_deg, double w = 1.0, double h = 2.0) {
-    Box(SemanticClass::kCabinet, {x, y, h / 2}, {w, 0.5, h}, yaw_deg, Material::kPlain,
-        Vector3d(0.80, 0.78, 0.74));
-  }
-  void Bed(double x, double y, double yaw_deg) {
-    Box(SemanticClass::kBed, {x, y, 0.25}, {2.0, 1.4, 0.5}, yaw_deg, Material::kPaint,
-        Vector3d(0.35, 0.45, 0.65));
-  }
-  void Chair(double x, double y, double yaw_deg) {
-    Box(SemanticClass::kChair, {x, y, 0.225}, {0.45, 0.45, 0.45}, yaw_deg, Material::kWood,
-        Vector3d(0.40, 0.28, 0.18));
-  }
-};
+using preset_detail::PresetBuilder;
+using preset_detail::V2;
+using preset_detail::Vector2d;
+using preset_detail::Vector3d;
 
 SceneDescription Room(uint64_t seed) {
   PresetBuilder p("room", seed);
@@ -254,7 +168,8 @@ SceneDescription Glass(uint64_t seed) {
 }  // namespace
 
 std::vector<std::string> PresetNames() {
-  return {"room", "apartment", "l_room", "corridors", "curved", "glass"};
+  return {"room",  "apartment", "l_room",    "corridors", "curved",
+          "glass", "doors",     "furnished", "kitchen"};
 }
 
 SceneDescription MakePreset(const std::string& name, uint64_t seed) {
@@ -264,6 +179,9 @@ SceneDescription MakePreset(const std::string& name, uint64_t seed) {
   if (name == "corridors") return Corridors(seed);
   if (name == "curved") return Curved(seed);
   if (name == "glass") return Glass(seed);
+  if (name == "doors") return preset_detail::DoorsPreset(seed);
+  if (name == "furnished") return preset_detail::FurnishedPreset(seed);
+  if (name == "kitchen") return preset_detail::KitchenPreset(seed);
   std::string valid;
   for (const auto& n : PresetNames()) valid += (valid.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown preset '" + name + "' (valid: " + valid + ")");

@@ -11,7 +11,8 @@
 
 namespace strux::synth {
 
-/// Names of the presets: room, apartment, l_room, corridors, curved, glass.
+/// Names of the presets: room, apartment, l_room, corridors, curved, glass, doors, furnished,
+/// kitchen.
 std::vector<std::string> PresetNames();
 
 /// The description of preset `name` for `seed`. Throws std::invalid_argument for an unknown name
@@ -22,6 +23,19 @@ std::vector<std::string> PresetNames();
 ///  - corridors: a rectangular loop of long corridors (camera waypoints loop around it).
 ///  - curved: a room with one corner replaced by a curved wall (24 flat facets).
 ///  - glass: a room whose long wall is glass (no depth; label 0).
+///  - doors: a hall with a door (0.85-1 m, at least 0.7 m of wall either side) into each of two
+///    or three side rooms and into an end room, some side rooms joined by doors too: one wall
+///    plane split in two by a door opening, both parts in the same view.
+///  - furnished: a living room and a study (joined by a door) with rows of chairs (with
+///    backrests), potted plants, back-less bookcases and wall shelves in front of every wall,
+///    and a table with chairs in the middle.
+///  - kitchen: lower cabinets (fronts 0.59 m from the wall on a recessed plinth, class cabinet)
+///    under a counter top at 0.88-0.92 m (class counter) along the back wall, and by seed an L
+///    (second run down a side wall, a dining set), a U (runs down both side walls) or a galley
+///    (second run along the opposite wall, under a window); upper cabinets over the back run
+///    (65 %, sometimes with a hood gap), else often a window over the counter; a tall unit.
+///  Furniture is always a box of a non-building class: the ground truth never calls it wall or
+///  floor, and the wall behind it stays one wall component.
 SceneDescription MakePreset(const std::string& name, uint64_t seed);
 
 }  // namespace strux::synth

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <utility>
 
 #include "io/errors.hpp"
 #include "synth/ground_truth_io.hpp"
@@ -55,6 +56,54 @@ class TextFile {
   std::ofstream f_;
 };
 
+/// intrinsics.txt: a comment line and "fx fy cx cy width height" (pixels).
+std::string IntrinsicsText(const RenderConfig& r) {
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "%.6f %.6f %.6f %.6f %d %d\n", r.fx, r.fy, r.cx, r.cy, r.width,
+                r.height);
+  return std::string("# fx fy cx cy width height (pixels)\n") + buf;
+}
+
+/// The files of the drifted view DIR/drifted/ (sequence.hpp), in the order written.
+const char* const kDriftedFiles[] = {"rgb.txt",         "depth.txt",   "associations.txt",
+                                     "groundtruth.txt", "gravity.txt", "intrinsics.txt"};
+
+/// Writes DIR/drifted/: TUM index files naming ../rgb/ and ../depth/, the drifted poses as its
+/// groundtruth.txt, and the intrinsics and gravity of DIR. `head` is the files' comment line.
+void WriteDriftedView(const std::string& out_dir, const std::string& head, const Trajectory& traj,
+                      const DriftedPoses& drifted, const RenderConfig& render) {
+  const std::string dir = out_dir + "/drifted";
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw io::InputError(dir, "cannot create folder: " + ec.message());
+  TextFile rgb(dir + "/rgb.txt"), depth(dir + "/depth.txt"), assoc(dir + "/associations.txt"),
+      gt(dir + "/groundtruth.txt");
+  rgb << "# color images (of the sequence folder ..)\n" << head << "# timestamp filename\n";
+  depth << "# depth maps (scale 5000 = 1 m, of the sequence folder ..)\n"
+        << head << "# timestamp filename\n";
+  gt << "# drifted poses (camera to world) for the pipeline; exact ones: ../groundtruth.txt\n"
+     << head << "# timestamp tx ty tz qx qy qz qw\n";
+  for (size_t i = 0; i < traj.timestamps_s.size(); ++i) {
+    const std::string t = Stamp(traj.timestamps_s[i]), name = t + ".png";
+    rgb << t + " ../rgb/" + name + "\n";
+    depth << t + " ../depth/" + name + "\n";
+    assoc << t + " ../rgb/" + name + " " + t + " ../depth/" + name + "\n";
+    gt << PoseLine(traj.timestamps_s[i], drifted.T_world_camera[i]);
+  }
+  TextFile(dir + "/gravity.txt") << "0 0 -1\n";
+  TextFile(dir + "/intrinsics.txt") << IntrinsicsText(render);
+}
+
+/// Removes a DIR/drifted/ view left by an earlier run with pose drift (only the files
+/// WriteDriftedView writes, then the folder if it is empty), so that no stale poses remain.
+void RemoveDriftedView(const std::string& out_dir) {
+  const fs::path dir = fs::path(out_dir) / "drifted";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  for (const char* f : kDriftedFiles) fs::remove(dir / f, ec);
+  if (fs::is_empty(dir, ec)) fs::remove(dir, ec);
+}
+
 }  // namespace
 
 SynthSummary WriteSynthSequence(const SceneDescription& desc, const SynthConfig& config,
@@ -64,6 +113,10 @@ SynthSummary WriteSynthSequence(const SceneDescription& desc, const SynthConfig&
   const SceneModel scene = BuildScene(desc);
   const Trajectory traj = GenerateTrajectory(scene, config.trajectory, config.seed);
   const auto odo = SimulateOdometry(traj.T_world_camera, config.odometry, config.seed);
+  DriftedPoses drifted;
+  if (config.pose_drift.Enabled()) {
+    drifted = ApplyPoseDrift(traj.T_world_camera, config.pose_drift, config.seed);
+  }
   Renderer renderer(scene, config.render);
   const SegNoiseParams seg = SegNoiseParamsFor(config.seg_noise);
 
@@ -80,13 +133,7 @@ SynthSummary WriteSynthSequence(const SceneDescription& desc, const SynthConfig&
   WriteGroundTruthScene(scene.ground_truth, out_dir + "/scene.json");
   TextFile(out_dir + "/scene.yaml") << DumpSceneDescription(desc);
   TextFile(out_dir + "/gravity.txt") << "0 0 -1\n";
-  {
-    const auto& r = config.render;
-    char buf[256];
-    std::snprintf(buf, sizeof(buf), "%.6f %.6f %.6f %.6f %d %d\n", r.fx, r.fy, r.cx, r.cy, r.width,
-                  r.height);
-    TextFile(out_dir + "/intrinsics.txt") << "# fx fy cx cy width height (pixels)\n" << buf;
-  }
+  TextFile(out_dir + "/intrinsics.txt") << IntrinsicsText(config.render);
   TextFile rgb_txt(out_dir + "/rgb.txt"), depth_txt(out_dir + "/depth.txt"),
       assoc_txt(out_dir + "/associations.txt"), gt_txt(out_dir + "/groundtruth.txt"),
       odo_txt(out_dir + "/odometry.txt");
@@ -129,6 +176,11 @@ SynthSummary WriteSynthSequence(const SceneDescription& desc, const SynthConfig&
     odo_txt << PoseLine(t, odo[i]);
     if (progress) progress(i + 1, n);
   }
+  if (config.pose_drift.Enabled()) {
+    WriteDriftedView(out_dir, head, traj, drifted, config.render);
+  } else {
+    RemoveDriftedView(out_dir);
+  }
   SynthSummary s;
   s.dir = out_dir;
   s.frames = n;
@@ -137,6 +189,7 @@ SynthSummary WriteSynthSequence(const SceneDescription& desc, const SynthConfig&
   s.median_render_ms = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
   s.scene = scene.ground_truth;
   s.trajectory = traj;
+  s.drifted = std::move(drifted);
   s.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return s;
 }

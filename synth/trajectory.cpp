@@ -1,6 +1,7 @@
 #include "synth/trajectory.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -208,6 +209,35 @@ std::vector<double> Smooth(const std::vector<double>& x, int radius) {
   return a;
 }
 
+/// Smooth signal in [-1, 1] reaching +-1 once per `period_s` seconds: the sine of a phase that
+/// advances at a rate varying by +-26 % (so the sweep is not a pure sine).
+double Sweep(double t, double period_s, double phase0, double phase1) {
+  return std::sin(2 * M_PI * t / period_s + phase0 +
+                  0.6 * std::sin(2 * M_PI * t / (2.3 * period_s) + phase1));
+}
+
+/// Camera pitch and roll, radians.
+struct Tilt {
+  double pitch, roll;
+};
+
+/// The strongly tilted hand-held camera of cfg.max_pitch_deg / cfg.max_roll_deg at time `t`
+/// (seconds): each angle with a maximum > 0 becomes (max - s) Sweep + s shake with
+/// s = min(shake amplitude `shake_rad`, max), so |angle| <= max; an angle whose maximum is 0
+/// keeps its value in `base`. `ph` holds the sweep phases, `shake_*` the shake in [-1, 1].
+Tilt HandHeldTilt(const TrajectoryConfig& cfg, const std::array<double, 4>& ph, double t, Tilt base,
+                  double shake_rad, double shake_pitch, double shake_roll) {
+  auto swept = [&](double max_rad, double sweep, double shake) {
+    const double s = std::min(shake_rad, max_rad);
+    return (max_rad - s) * sweep + s * shake;
+  };
+  if (cfg.max_pitch_deg > 0.0)
+    base.pitch = swept(cfg.max_pitch_deg * kDeg, Sweep(t, 11.0, ph[0], ph[1]), shake_pitch);
+  if (cfg.max_roll_deg > 0.0)
+    base.roll = swept(cfg.max_roll_deg * kDeg, Sweep(t, 9.0, ph[2], ph[3]), shake_roll);
+  return base;
+}
+
 }  // namespace
 
 void TrajectoryConfig::Validate() const {
@@ -220,6 +250,9 @@ void TrajectoryConfig::Validate() const {
   if (!(clearance_m >= 0)) fail("clearance_m must be >= 0");
   if (max_attempts <= 0) fail("max_attempts must be > 0");
   if (yaw_sweep_deg < 0 || shake_rot_deg < 0 || shake_trans_m < 0) fail("amplitudes must be >= 0");
+  if (!(max_roll_deg >= 0 && max_roll_deg <= 90)) fail("max_roll_deg must be in [0, 90] degrees");
+  if (!(max_pitch_deg >= 0 && max_pitch_deg <= 80))
+    fail("max_pitch_deg must be in [0, 80] degrees");
 }
 
 void OdometryConfig::Validate() const {
@@ -366,10 +399,14 @@ Trajectory GenerateTrajectory(const SceneModel& scene, const TrajectoryConfig& c
       yaw[i] = best;
     }
     yaw = Smooth(yaw, static_cast<int>(cfg.rate_hz * 0.4));
-    // 5. Poses with shake; check the free space.
+    // 5. Poses with shake (and the optional strong tilt, from its own generator so that the
+    // default walk stays the same); check the free space.
     Trajectory traj;
     bool ok = true;
     const double sr = cfg.shake_rot_deg * kDeg, st = cfg.shake_trans_m;
+    Rng tilt_rng(Hash64(seed, 0x7117ull + static_cast<uint64_t>(attempt)));
+    const std::array<double, 4> tilt_ph{tilt_rng.Uniform(0, 6.3), tilt_rng.Uniform(0, 6.3),
+                                        tilt_rng.Uniform(0, 6.3), tilt_rng.Uniform(0, 6.3)};
     for (size_t i = 0; i < xy.size() && ok; ++i) {
       const double t = static_cast<double>(i) * dt;
       auto shake = [&](double phase) {
@@ -377,9 +414,11 @@ Trajectory GenerateTrajectory(const SceneModel& scene, const TrajectoryConfig& c
                 0.6 * std::sin(2 * M_PI * 8.7 * t + 2 * phase)) /
                1.6;
       };
-      const double pitch = cfg.pitch_deg * kDeg +
-                           6.0 * kDeg * std::sin(2 * M_PI * t / 6.3 + ph[4]) + sr * shake(ph[5]);
-      const double roll = 1.5 * kDeg * std::sin(2 * M_PI * t / 9.7 + ph[6]) + sr * shake(ph[7]);
+      const Tilt base{cfg.pitch_deg * kDeg + 6.0 * kDeg * std::sin(2 * M_PI * t / 6.3 + ph[4]) +
+                          sr * shake(ph[5]),
+                      1.5 * kDeg * std::sin(2 * M_PI * t / 9.7 + ph[6]) + sr * shake(ph[7])};
+      const auto [pitch, roll] =
+          HandHeldTilt(cfg, tilt_ph, t, base, sr, shake(ph[5]), shake(ph[7]));
       const Vector3d eye(xy[i].x() + st * shake(1.0 + ph[0]), xy[i].y() + st * shake(2.0 + ph[1]),
                          z[i] + st * shake(3.0 + ph[2]));
       const Eigen::Isometry3d T =

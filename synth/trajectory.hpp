@@ -8,7 +8,9 @@
 /// slowly varying walking speed. View: the walking direction plus a slow yaw sweep, turned
 /// away from walls closer than 1.8 m so that the camera looks at walls across the room, a
 /// slightly downward pitch, and a small high-frequency shake. Every pose keeps `clearance_m`
-/// from walls and furniture (checked; otherwise another random tour is tried).
+/// from walls and furniture (checked; otherwise another random tour is tried). Optionally
+/// (max_roll_deg, max_pitch_deg > 0) a strongly tilted hand-held camera: roll and pitch sweep
+/// smoothly over [-max, max].
 
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -32,8 +34,14 @@ struct TrajectoryConfig {
   double shake_rot_deg = 0.25;   ///< Amplitude of the high-frequency rotational shake, degrees.
   double shake_trans_m = 0.002;  ///< Amplitude of the high-frequency translational shake, m.
   int max_attempts = 40;         ///< Random tours tried before giving up.
+  double max_roll_deg = 0.0;  ///< > 0: roll about the optical axis sweeps smoothly over [-max, max]
+                              ///< degrees (0..90; replaces the default 1.5 degree wobble; the
+                              ///< shake stays inside the bound). 0 = off.
+  double max_pitch_deg = 0.0;  ///< > 0: pitch sweeps smoothly over [-max, max] degrees (0..80;
+                               ///< replaces pitch_deg and its 6 degree wobble). 0 = off.
 
-  /// Throws std::invalid_argument for non-positive counts/rates or inconsistent heights.
+  /// Throws std::invalid_argument for non-positive counts/rates, inconsistent heights or tilt
+  /// maxima outside [0, 90] (roll) / [0, 80] (pitch) degrees.
   void Validate() const;
   template <class Self, class V>
   static void VisitFields(Self& self, V& v) {
@@ -49,6 +57,8 @@ struct TrajectoryConfig {
     v("shake_rot_deg", self.shake_rot_deg);
     v("shake_trans_m", self.shake_trans_m);
     v("max_attempts", self.max_attempts);
+    v("max_roll_deg", self.max_roll_deg);
+    v("max_pitch_deg", self.max_pitch_deg);
   }
 };
 

@@ -9,24 +9,30 @@
 namespace strux::components {
 namespace {
 
+/// Cells of the stride-`s` grid (row-major, ceil(W / s) per row) holding a pixel that some
+/// geometric plane claimed: any plane, so that a rejected cabinet front keeps its pixels out of
+/// the wall behind it.
+std::vector<uint8_t> ClaimedCells(const std::vector<DetectedPlane>& planes, int W, int H, int s) {
+  const int gw = (W + s - 1) / s, gh = (H + s - 1) / s;
+  std::vector<uint8_t> claimed(static_cast<size_t>(gw) * gh, 0);
+  for (const auto& p : planes) {
+    for (const int32_t px : p.inlier_pixels) {
+      if (px < 0 || px >= W * H) continue;
+      claimed[static_cast<size_t>(px / W / s) * gw + (px % W) / s] = 1;
+    }
+  }
+  return claimed;
+}
+
 /// Step 1: unclaimed labelled pixels within the noise band join the closest component.
 void CompleteInto(const std::vector<DetectedPlane>& planes,
                   const std::vector<Component>& components, const Image<uint8_t>& class_image,
                   const DepthImage& depth, const PinholeCamera& camera, int s,
                   const SensorConfig& sensor, const CompletionConfig& config,
                   CompletionResult& out) {
-  const int W = depth.width(), H = depth.height();
-  const int gw = (W + s - 1) / s, gh = (H + s - 1) / s;
-  // Pixels some geometric plane already claimed (any plane: a rejected cabinet front keeps its
-  // pixels out of the wall behind it).
-  std::vector<uint8_t> claimed(static_cast<size_t>(gw) * gh, 0);
-  for (const auto& p : planes) {
-    for (const int32_t px : p.inlier_pixels) {
-      if (px < 0 || px >= W * H) continue;
-      const int u = px % W, v = px / W;
-      claimed[static_cast<size_t>(v / s) * gw + u / s] = 1;
-    }
-  }
+  const int W = depth.width();
+  const int gw = (W + s - 1) / s, gh = (depth.height() + s - 1) / s;
+  const std::vector<uint8_t> claimed = ClaimedCells(planes, W, depth.height(), s);
   struct Cand {
     Eigen::Vector3f n;
     float d;
@@ -199,6 +205,120 @@ CompletionResult CompleteComponents(const std::vector<DetectedPlane>& planes,
   return out;
 }
 
+namespace {
+
+/// The largest floor component within max_refit_angle_deg of the tracked floor, or -1.
+int TrackedFloorComponent(const std::vector<Component>& components, const Plane& floor_cam,
+                          const CompletionConfig& config) {
+  int target = -1;
+  for (size_t c = 0; c < components.size(); ++c) {
+    const Component& comp = components[c];
+    if (comp.label != SemanticClass::kFloor ||
+        comp.plane_cam.AngleDeg(floor_cam) > config.max_refit_angle_deg)
+      continue;
+    if (target < 0 || comp.inliers > components[static_cast<size_t>(target)].inliers)
+      target = static_cast<int>(c);
+  }
+  return target;
+}
+
+/// True when plane `p` is a piece of the tracked floor: normal within max_refit_angle_deg,
+/// centroid within the track band.
+bool OnTrackedFloor(const DetectedPlane& p, const Plane& floor_cam, const SensorConfig& sensor,
+                    const CompletionConfig& config) {
+  const double z = p.centroid_cam.z();
+  const double band =
+      std::max(config.track_band_m, std::clamp(config.sigma_factor * sensor.depth_noise.Sigma(z),
+                                               config.min_band_m, config.max_band_m));
+  return p.plane_cam.AngleDeg(floor_cam) <= config.max_refit_angle_deg &&
+         std::abs(floor_cam.SignedDistance(p.centroid_cam)) <= band;
+}
+
+/// The pieces of the tracked floor that validation dropped (tilted by depth distortion, or
+/// measured off the floor height) and the other floor components on it join component `target`.
+void AbsorbFloorPieces(const std::vector<DetectedPlane>& planes, int target, const Plane& floor_cam,
+                       const SensorConfig& sensor, const CompletionConfig& config,
+                       std::vector<Component>* components, std::vector<RejectedPlane>* rejected) {
+  Component& into = (*components)[static_cast<size_t>(target)];
+  auto absorb = [&](int pi) {
+    into.plane_indices.push_back(pi);
+    into.inliers += static_cast<int>(planes[static_cast<size_t>(pi)].inlier_pixels.size());
+  };
+  std::vector<RejectedPlane> kept_rejected;
+  for (const RejectedPlane& r : *rejected) {
+    const bool piece =
+        r.label != SemanticClass::kWall &&
+        OnTrackedFloor(planes[static_cast<size_t>(r.plane_index)], floor_cam, sensor, config);
+    if (piece) {
+      absorb(r.plane_index);
+    } else {
+      kept_rejected.push_back(r);
+    }
+  }
+  *rejected = std::move(kept_rejected);
+  std::vector<Component> kept;
+  for (size_t c = 0; c < components->size(); ++c) {
+    Component& comp = (*components)[c];
+    if (static_cast<int>(c) != target && comp.label == SemanticClass::kFloor &&
+        OnTrackedFloor(planes[static_cast<size_t>(comp.plane_index)], floor_cam, sensor, config)) {
+      for (const int pi : comp.plane_indices) absorb(pi);
+      comp.label = SemanticClass::kNone;  // marked: dropped below
+    }
+  }
+  std::sort(into.plane_indices.begin(), into.plane_indices.end());
+  components->erase(
+      std::remove_if(components->begin(), components->end(),
+                     [](const Component& c) { return c.label == SemanticClass::kNone; }),
+      components->end());
+}
+
+}  // namespace
+
+void AbsorbTrackedFloorPieces(const std::vector<DetectedPlane>& planes,
+                              const Plane& tracked_floor_cam, const SensorConfig& sensor,
+                              const CompletionConfig& config, std::vector<Component>* components,
+                              std::vector<RejectedPlane>* rejected) {
+  if (!config.complete_floor_from_track) return;
+  const Plane floor = tracked_floor_cam.OrientedToward(Eigen::Vector3d::Zero());
+  const int target = TrackedFloorComponent(*components, floor, config);
+  if (target >= 0) AbsorbFloorPieces(planes, target, floor, sensor, config, components, rejected);
+}
+
+void CompleteFloorFromTrack(const std::vector<DetectedPlane>& planes,
+                            const std::vector<Component>& components,
+                            const Plane& tracked_floor_cam, const DepthImage& depth,
+                            const PinholeCamera& camera, int stride_px, const SensorConfig& sensor,
+                            const CompletionConfig& config, CompletionResult* result) {
+  if (!config.complete_floor_from_track || stride_px < 1) return;
+  const Plane floor = tracked_floor_cam.OrientedToward(Eigen::Vector3d::Zero());
+  const int target = TrackedFloorComponent(components, floor, config);
+  if (target < 0) return;
+  const int W = depth.width(), s = stride_px;
+  const int gw = (W + s - 1) / s, gh = (depth.height() + s - 1) / s;
+  std::vector<uint8_t> taken = ClaimedCells(planes, W, depth.height(), s);
+  for (const auto& pixels : result->pixels) {
+    for (const int32_t px : pixels) taken[static_cast<size_t>(px / W / s) * gw + (px % W) / s] = 1;
+  }
+  auto& out_pixels = result->pixels[static_cast<size_t>(target)];
+  auto& out_stats = result->stats[static_cast<size_t>(target)];
+  for (int gv = 0; gv < gh; ++gv) {
+    for (int gu = 0; gu < gw; ++gu) {
+      if (taken[static_cast<size_t>(gv) * gw + gu]) continue;
+      const int u = gu * s, v = gv * s;
+      const size_t i = static_cast<size_t>(v) * W + u;
+      const double z = depth.MetresAt(i);
+      if (!(z >= sensor.min_depth_m && z <= sensor.max_depth_m)) continue;
+      const Eigen::Vector3d p = camera.Backproject(u, v, z);
+      const double band = std::clamp(config.sigma_factor * sensor.depth_noise.Sigma(z),
+                                     config.min_band_m, config.max_band_m);
+      if (std::abs(floor.SignedDistance(p)) > std::max(band, config.track_band_m)) continue;
+      out_pixels.push_back(static_cast<int32_t>(i));
+      out_stats.Add(p);
+    }
+  }
+  std::sort(out_pixels.begin(), out_pixels.end());
+}
+
 std::optional<ComponentRefit> RefitCompletedComponent(
     const std::vector<DetectedPlane>& planes, const Component& component, const DepthImage& depth,
     const PinholeCamera& camera, const SensorConfig& sensor, const CompletionConfig& config) {
@@ -240,6 +360,34 @@ std::optional<ComponentRefit> RefitCompletedComponent(
                                   });
                                 });
   if (out.plane_cam.AngleDeg(component.plane_cam) > config.max_refit_angle_deg) return std::nullopt;
+  return out;
+}
+
+FinishedComponents ApplyCompletion(const std::vector<DetectedPlane>& planes,
+                                   std::vector<Component> components, CompletionResult completed,
+                                   const std::vector<uint8_t>& seen_free, const DepthImage& depth,
+                                   const PinholeCamera& camera,
+                                   const std::optional<Eigen::Isometry3d>& T_world_camera,
+                                   const SensorConfig& sensor, const CompletionConfig& config) {
+  FinishedComponents out;
+  for (size_t i = 0; i < components.size(); ++i) {
+    Component& c = components[i];
+    if (completed.top_edge[i] == TopEdge::kFree || seen_free[i]) {
+      const auto reason =
+          seen_free[i] ? RejectReason::kWallFreeTopSeen : RejectReason::kWallFreeTop;
+      for (const int pi : c.plane_indices)
+        out.rejected.push_back({pi, planes[static_cast<size_t>(pi)].plane_cam, c.label, reason});
+      continue;
+    }
+    c.completed_pixels = std::move(completed.pixels[i]);
+    // Refit over the whole visible extent: inliers of the plane(s) + the completed points.
+    if (const auto refit = RefitCompletedComponent(planes, c, depth, camera, sensor, config)) {
+      c.plane_cam = refit->plane_cam;
+      c.centroid_cam = refit->centroid_cam;
+      if (T_world_camera) c.plane_world = c.plane_cam.Transformed(*T_world_camera);
+    }
+    out.kept.push_back(std::move(c));
+  }
   return out;
 }
 

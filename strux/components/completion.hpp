@@ -19,6 +19,7 @@
 /// segmentation called wall (TopEdge::kFree). Mostly nearer surfaces: kClosed. Too few decided
 /// columns (the top is out of view): kUnknown, left to the sequence memory (free_top_memory.hpp).
 
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -62,6 +63,10 @@ struct CompletionConfig {
                                        ///< x inlier stride; 8 columns of 2 px at f 525).
   double min_decided_fraction = 0.3;   ///< ... and this share of the columns it spans.
   double max_roll_deg = 30.0;          ///< Test only when image up is within this of world up.
+  bool complete_floor_from_track = true;  ///< Posed: complete the floor from the tracked floor
+                                          ///< (CompleteFloorFromTrack), in every segmenter mode.
+  double track_band_m = 0.03;  ///< ... within this of the tracked floor at least (pose error and
+                               ///< depth distortion of a few cm), metres.
 
   /// Throws std::invalid_argument naming the first bad field.
   void Validate() const {
@@ -87,6 +92,8 @@ struct CompletionConfig {
     if (!(min_decided_fraction >= 0.0 && min_decided_fraction <= 1.0))
       fail("min_decided_fraction: must be in [0, 1]");
     if (!(max_roll_deg > 0.0 && max_roll_deg <= 90.0)) fail("max_roll_deg: must be in (0, 90]");
+    if (!(track_band_m >= 0.0 && track_band_m <= max_band_m))
+      fail("track_band_m: must be in [0, max_band_m]");
   }
   template <class Self, class V>
   static void VisitFields(Self& self, V& v) {
@@ -106,6 +113,8 @@ struct CompletionConfig {
     v("min_top_width_deg", self.min_top_width_deg);
     v("min_decided_fraction", self.min_decided_fraction);
     v("max_roll_deg", self.max_roll_deg);
+    v("complete_floor_from_track", self.complete_floor_from_track);
+    v("track_band_m", self.track_band_m);
   }
 };
 
@@ -141,6 +150,32 @@ CompletionResult CompleteComponents(const std::vector<DetectedPlane>& planes,
                                     const Eigen::Vector3d& up_cam, const SensorConfig& sensor,
                                     const CompletionConfig& config);
 
+/// Before completion, with the sequence's floor (posed frames, FloorTracker): the pieces of the
+/// tracked floor `tracked_floor_cam` (camera frame) that validation dropped (a far piece tilted
+/// by depth distortion, one measured off the floor height) and the other floor components on it
+/// join the largest floor component within max_refit_angle_deg of it. A piece: not labelled
+/// wall, normal within max_refit_angle_deg of the tracked floor, centroid within
+/// max(track_band_m, the noise band). Their rejections are removed from `rejected`.
+void AbsorbTrackedFloorPieces(const std::vector<DetectedPlane>& planes,
+                              const Plane& tracked_floor_cam, const SensorConfig& sensor,
+                              const CompletionConfig& config, std::vector<Component>* components,
+                              std::vector<RejectedPlane>* rejected);
+
+/// Completion of the floor from the sequence's floor (posed frames, FloorTracker): the floor
+/// of a frame is often seen in pieces (between chair legs, a strip behind a table) that the
+/// detector reports as small planes tilted by several degrees, or not at all; the tracked floor
+/// `tracked_floor_cam` (camera frame) says where the frame's floor pixels are. Every pixel of
+/// the stride grid that no plane claimed and no completion took, with a depth in the sensor's
+/// range, within max(track_band_m, the noise band) of the tracked floor, joins the largest floor
+/// component within max_refit_angle_deg of it (appended to `result`, which CompleteComponents
+/// filled); RefitCompletedComponent then fits the frame's own floor to all of them. Nothing
+/// happens without such a component or with complete_floor_from_track off.
+void CompleteFloorFromTrack(const std::vector<DetectedPlane>& planes,
+                            const std::vector<Component>& components,
+                            const Plane& tracked_floor_cam, const DepthImage& depth,
+                            const PinholeCamera& camera, int stride_px, const SensorConfig& sensor,
+                            const CompletionConfig& config, CompletionResult* result);
+
 /// A component's plane refitted over its whole visible extent.
 struct ComponentRefit {
   Plane plane_cam;                                         ///< Canonical camera-frame plane.
@@ -157,6 +192,25 @@ struct ComponentRefit {
 std::optional<ComponentRefit> RefitCompletedComponent(
     const std::vector<DetectedPlane>& planes, const Component& component, const DepthImage& depth,
     const PinholeCamera& camera, const SensorConfig& sensor, const CompletionConfig& config);
+
+/// Components and rejections after stage 4b.
+struct FinishedComponents {
+  std::vector<Component> kept;          ///< Completed and refitted components.
+  std::vector<RejectedPlane> rejected;  ///< The planes of the walls dropped by the free-top test.
+};
+
+/// Stage 4b's verdicts applied: a wall whose top edge is free (completed.top_edge) or that
+/// `seen_free` marks (1 per component: the free-top memory's verdict, free_top_memory.hpp) is
+/// dropped, each of its planes rejected as kWallFreeTop / kWallFreeTopSeen; every other
+/// component takes its completed pixels and, when RefitCompletedComponent gives one, the refitted
+/// plane (and world plane when `T_world_camera` is given). Preconditions: `completed` and
+/// `seen_free` have one entry per component.
+FinishedComponents ApplyCompletion(const std::vector<DetectedPlane>& planes,
+                                   std::vector<Component> components, CompletionResult completed,
+                                   const std::vector<uint8_t>& seen_free, const DepthImage& depth,
+                                   const PinholeCamera& camera,
+                                   const std::optional<Eigen::Isometry3d>& T_world_camera,
+                                   const SensorConfig& sensor, const CompletionConfig& config);
 
 }  // namespace strux::components
 

@@ -26,6 +26,7 @@ enum class RejectReason {
   kFloorNotHorizontal,    ///< A floor whose normal is tilted from up beyond tolerance.
   kFloorNotBelowCamera,   ///< A floor that faces down or is not below the camera.
   kAboveFloor,            ///< Horizontal, but more than a step above the floor (table, bed).
+  kBelowFloor,            ///< Horizontal, but well below the floor (a reflection, distortion).
   kWallNotVertical,       ///< A wall whose normal is not horizontal within tolerance.
   kWallNotPerpendicular,  ///< A wall not perpendicular to this frame's floor.
   kTooSmall,              ///< Plane extent below the validation minimum area.
@@ -75,13 +76,14 @@ namespace strux {
 template <>
 struct EnumNames<components::RejectReason> {
   using R = components::RejectReason;
-  static constexpr std::array<std::pair<R, const char*>, 11> kTable{
+  static constexpr std::array<std::pair<R, const char*>, 12> kTable{
       {{R::kNoSemanticMatch, "no_semantic_match"},
        {R::kNotBuildingClass, "not_building_class"},
        {R::kOblique, "oblique"},
        {R::kFloorNotHorizontal, "floor_not_horizontal"},
        {R::kFloorNotBelowCamera, "floor_not_below_camera"},
        {R::kAboveFloor, "above_floor"},
+       {R::kBelowFloor, "below_floor"},
        {R::kWallNotVertical, "wall_not_vertical"},
        {R::kWallNotPerpendicular, "wall_not_perpendicular"},
        {R::kTooSmall, "too_small"},

@@ -15,13 +15,15 @@ double MsSince(Clock::time_point t0) {
 }  // namespace
 
 Pipeline::Pipeline(const PipelineConfig& config, semantics::ClassMap class_map,
-                   std::optional<Eigen::Vector3d> gravity_world)
+                   std::optional<Eigen::Vector3d> gravity_world, bool gravity_for_unposed)
     : config_(config),
       detector_(config.detector, config.sensor),
       semantic_(config.semantic, std::move(class_map), config.sensor),
-      validator_(config.validation),
+      validator_(config.validation, config.sensor),
+      floor_tracker_(config.floor_tracker),
       free_top_memory_(config.free_top_memory),
-      gravity_world_(std::move(gravity_world)) {
+      gravity_world_(std::move(gravity_world)),
+      gravity_for_unposed_(gravity_for_unposed) {
   config_.Validate();
   if (gravity_world_) {
     if (!(gravity_world_->norm() > 1e-9) || !gravity_world_->allFinite())
@@ -64,11 +66,10 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
 
   // Known gravity: from the world frame through the pose, or as given for unposed frames.
   std::optional<Eigen::Vector3d> up_given;
-  if (gravity_world_) {
-    up_given =
-        frame.T_world_camera
-            ? Eigen::Vector3d(-(frame.T_world_camera->linear().transpose() * *gravity_world_))
-            : Eigen::Vector3d(-*gravity_world_);
+  if (gravity_world_ && frame.T_world_camera) {
+    up_given = Eigen::Vector3d(-(frame.T_world_camera->linear().transpose() * *gravity_world_));
+  } else if (gravity_world_ && gravity_for_unposed_) {
+    up_given = Eigen::Vector3d(-*gravity_world_);
   }
 
   // Stage 3: fusion (validated, labelled planes), or labels from geometry alone (`none`).
@@ -83,7 +84,8 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
     r.timings.fusion_ms = MsSince(t0);
     t0 = Clock::now();
     up = up_given ? components::UpEstimate{*up_given, components::UpSource::kGiven}
-                  : components::EstimateUp(r.planes, candidates, config_.validation);
+                  : components::EstimateUp(r.planes, candidates,
+                                           config_.validation.gravity_prior_tol_deg);
   } else {
     if (up_given) {
       up = {*up_given, components::UpSource::kGiven};
@@ -91,7 +93,8 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
       // Gravity from geometry: label against the camera-y prior first, then estimate up.
       const auto rough = components::LabelFromGeometry(r.planes, -Eigen::Vector3d::UnitY(),
                                                        config_.validation.gravity_prior_tol_deg);
-      up = components::EstimateUp(r.planes, rough.candidates, config_.validation);
+      up = components::EstimateUp(r.planes, rough.candidates,
+                                  config_.validation.gravity_prior_tol_deg);
     }
     auto labels = components::LabelFromGeometry(r.planes, up.up_cam,
                                                 config_.validation.geometry_label_tol_deg);
@@ -109,9 +112,9 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
   ctx.up_cam = up.up_cam;
   ctx.T_world_camera = frame.T_world_camera;
   if (frame.T_world_camera && gravity_world_) ctx.up_world = -*gravity_world_;
-  ctx.lowest_floor_height_m = floor_tracker_.lowest();
+  ctx.floor_reference_m = floor_tracker_.Reference();
   auto validated = validator_.Validate(r.planes, candidates, ctx);
-  if (frame.T_world_camera) floor_tracker_.Update(validated.floor_heights_m);
+  if (frame.T_world_camera) floor_tracker_.Update(validated.floor_observations);
   r.components = std::move(validated.components);
   r.floor_height_m = validated.floor_height_m;
   rejected.insert(rejected.end(), validated.rejected.begin(), validated.rejected.end());
@@ -120,6 +123,14 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
               return a.plane_index < b.plane_index;
             });
   r.rejected = std::move(rejected);
+  // With a pose and the sequence's floor: the floor's pieces are one component.
+  std::optional<Plane> tracked_floor_cam;
+  if (frame.T_world_camera && floor_tracker_.ReferencePlane()) {
+    tracked_floor_cam =
+        floor_tracker_.ReferencePlane()->Transformed(frame.T_world_camera->inverse());
+    components::AbsorbTrackedFloorPieces(r.planes, *tracked_floor_cam, config_.sensor,
+                                         config_.completion, &r.components, &r.rejected);
+  }
   // Stage 4b: completion of the components with the labelled pixels on their planes (only with
   // a segmentation: the `none` ablation has no labels to trust), then the free-top test.
   {
@@ -129,6 +140,12 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
     auto completed =
         components::CompleteComponents(r.planes, r.components, cls, frame.depth, frame.camera,
                                        r.inlier_stride_px, r.up_cam, sensor, config_.completion);
+    // With a pose and the sequence's floor: the frame's floor pixels join its floor.
+    if (tracked_floor_cam) {
+      components::CompleteFloorFromTrack(r.planes, r.components, *tracked_floor_cam, frame.depth,
+                                         frame.camera, r.inlier_stride_px, sensor,
+                                         config_.completion, &completed);
+    }
     // Stage 4c: with a pose, walls whose top is out of view inherit the free-top verdicts of
     // earlier views of their world surface.
     const std::vector<uint8_t> seen_free =
@@ -138,27 +155,11 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
                                    ? *ctx.up_world
                                    : Eigen::Vector3d(frame.T_world_camera->linear() * r.up_cam))
             : std::vector<uint8_t>(r.components.size(), 0);
-    std::vector<components::Component> kept;
-    for (size_t i = 0; i < r.components.size(); ++i) {
-      auto& c = r.components[i];
-      if (completed.top_edge[i] == components::TopEdge::kFree || seen_free[i]) {
-        const auto reason = seen_free[i] ? components::RejectReason::kWallFreeTopSeen
-                                         : components::RejectReason::kWallFreeTop;
-        for (const int pi : c.plane_indices)
-          r.rejected.push_back({pi, r.planes[static_cast<size_t>(pi)].plane_cam, c.label, reason});
-        continue;
-      }
-      c.completed_pixels = std::move(completed.pixels[i]);
-      // Refit over the whole visible extent: inliers of the plane(s) + the completed points.
-      if (const auto refit = components::RefitCompletedComponent(
-              r.planes, c, frame.depth, frame.camera, sensor, config_.completion)) {
-        c.plane_cam = refit->plane_cam;
-        c.centroid_cam = refit->centroid_cam;
-        if (frame.T_world_camera) c.plane_world = c.plane_cam.Transformed(*frame.T_world_camera);
-      }
-      kept.push_back(std::move(c));
-    }
-    r.components = std::move(kept);
+    auto finished = components::ApplyCompletion(
+        r.planes, std::move(r.components), std::move(completed), seen_free, frame.depth,
+        frame.camera, frame.T_world_camera, sensor, config_.completion);
+    r.components = std::move(finished.kept);
+    r.rejected.insert(r.rejected.end(), finished.rejected.begin(), finished.rejected.end());
     std::sort(r.rejected.begin(), r.rejected.end(),
               [](const components::RejectedPlane& a, const components::RejectedPlane& b) {
                 return a.plane_index < b.plane_index;

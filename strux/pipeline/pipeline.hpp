@@ -32,6 +32,7 @@ struct PipelineConfig {
   semantics::SemanticPlanesConfig semantic;         ///< Stage 2: semantic planes.
   components::FusionConfig fusion;                  ///< Stage 3: geometric-semantic fusion.
   components::ValidationConfig validation;          ///< Stage 4: dangling removal + validation.
+  components::FloorTrackerConfig floor_tracker;     ///< Stage 4: the sequence's floor height.
   components::CompletionConfig completion;          ///< Stage 4b: completion + free-top test.
   components::FreeTopMemoryConfig free_top_memory;  ///< Stage 4c: free-top verdicts over time.
   KeyframeConfig keyframes;                         ///< Which frames the runtime processes.
@@ -43,6 +44,7 @@ struct PipelineConfig {
     semantic.Validate();
     fusion.Validate();
     validation.Validate();
+    floor_tracker.Validate();
     completion.Validate();
     free_top_memory.Validate();
     keyframes.Validate();
@@ -54,6 +56,7 @@ struct PipelineConfig {
     v("semantic", self.semantic);
     v("fusion", self.fusion);
     v("validation", self.validation);
+    v("floor_tracker", self.floor_tracker);
     v("completion", self.completion);
     v("free_top_memory", self.free_top_memory);
     v("keyframes", self.keyframes);
@@ -104,17 +107,20 @@ struct FrameResult {
   StageTimings timings;                  ///< Per-stage wall-clock times.
 };
 
-/// The per-frame pipeline. Holds the stage objects and the sequence state (the lowest floor, the
+/// The per-frame pipeline. Holds the stage objects and the sequence state (the floor tracker, the
 /// free-top memory).
 /// DetectGeometry and ExtractSemantics touch disjoint state and may run concurrently on two
 /// threads; Combine must be called in frame order.
 class Pipeline {
  public:
   /// Validates `config` and `class_map` (std::invalid_argument). `gravity_world` is the unit
-  /// gravity direction in the world frame of the poses (for frames without a pose it is taken
-  /// as given in the camera frame); std::nullopt estimates gravity per frame from the planes.
+  /// gravity direction in the world frame of the poses; std::nullopt estimates gravity per frame
+  /// from the planes. For frames without a pose it is taken as given in the camera frame when
+  /// `gravity_for_unposed` (a user's --gravity for an unposed camera), and not used otherwise (a
+  /// dataset's world gravity says nothing about a frame outside its ground truth).
   Pipeline(const PipelineConfig& config, semantics::ClassMap class_map,
-           std::optional<Eigen::Vector3d> gravity_world = std::nullopt);
+           std::optional<Eigen::Vector3d> gravity_world = std::nullopt,
+           bool gravity_for_unposed = true);
 
   /// Stage 1 (geometric estimator) on `frame.depth`. Not thread-safe with itself.
   GeometricResult DetectGeometry(const RgbdFrame& frame);
@@ -149,6 +155,7 @@ class Pipeline {
   components::FloorTracker floor_tracker_;
   components::FreeTopMemory free_top_memory_;
   std::optional<Eigen::Vector3d> gravity_world_;
+  bool gravity_for_unposed_ = true;
 };
 
 }  // namespace strux::pipeline

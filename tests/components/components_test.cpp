@@ -197,35 +197,49 @@ TEST(StructuralValidator, RejectsTableHeightFloor) {
   const std::vector<DetectedPlane> planes = {MakePlane(Tilted(0), 1.5), MakePlane(Tilted(1), 0.75)};
   const std::vector<Candidate> cands = {{0, SemanticClass::kFloor, 0, 0.9},
                                         {1, SemanticClass::kFloor, 1, 0.9}};
-  const StructuralValidator v(ValidationConfig{});
-  const auto res = v.Validate(planes, cands, UprightContext());
+  ValidationConfig cfg;
+  cfg.min_floor_below_camera_m = 0.2;  // a robot's camera: the floor of the frame decides
+  const auto res = StructuralValidator(cfg).Validate(planes, cands, UprightContext());
   ASSERT_EQ(res.components.size(), 1u);
   EXPECT_EQ(res.components[0].plane_index, 0);
   ASSERT_EQ(res.rejected.size(), 1u);
   EXPECT_EQ(res.rejected[0].reason, RejectReason::kAboveFloor);
   ASSERT_TRUE(res.floor_height_m.has_value());
   EXPECT_NEAR(*res.floor_height_m, -1.5, 1e-9);
+  // With the default hand-held camera height prior the table is no floor candidate at all.
+  const auto prior =
+      StructuralValidator(ValidationConfig{}).Validate(planes, cands, UprightContext());
+  ASSERT_EQ(prior.rejected.size(), 1u);
+  EXPECT_EQ(prior.rejected[0].reason, RejectReason::kFloorNotBelowCamera);
 }
 
-TEST(StructuralValidator, TableAloneIsRejectedOnceTheTrackerKnowsTheFloor) {
+Eigen::Isometry3d WorldZUpCamera(double height_m) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   // World z up; camera y down = world -z: rotate camera so that camera -y is world +z.
   T.linear() << 1, 0, 0, 0, 0, 1, 0, -1, 0;
-  T.translation() = Eigen::Vector3d(0, 0, 1.5);
+  T.translation() = Eigen::Vector3d(0, 0, height_m);
+  return T;
+}
+
+TEST(StructuralValidator, TableAloneIsRejectedOnceTheTrackerKnowsTheFloor) {
   ValidationContext ctx = UprightContext();
-  ctx.T_world_camera = T;
+  ctx.T_world_camera = WorldZUpCamera(1.5);
   ctx.up_world = Eigen::Vector3d::UnitZ();
-  const StructuralValidator v(ValidationConfig{});
+  ValidationConfig cfg;
+  cfg.min_floor_below_camera_m = 0.2;  // no camera height prior: the tracker alone decides
+  const StructuralValidator v(cfg);
   FloorTracker tracker;
   const std::vector<DetectedPlane> floor_frame = {MakePlane(Tilted(0), 1.5)};
-  const auto r1 = v.Validate(floor_frame, {{0, SemanticClass::kFloor, 0, 1.0}}, ctx);
-  ASSERT_EQ(r1.components.size(), 1u);
-  ASSERT_TRUE(r1.components[0].plane_world.has_value());
-  EXPECT_NEAR(r1.components[0].plane_world->normal.z(), 1.0, 1e-9);
-  tracker.Update(r1.floor_heights_m);
-  ASSERT_TRUE(tracker.lowest().has_value());
-  EXPECT_NEAR(*tracker.lowest(), 0.0, 1e-9);
-  ctx.lowest_floor_height_m = tracker.lowest();
+  for (int i = 0; i < 3; ++i) {
+    const auto r1 = v.Validate(floor_frame, {{0, SemanticClass::kFloor, 0, 1.0}}, ctx);
+    ASSERT_EQ(r1.components.size(), 1u);
+    ASSERT_TRUE(r1.components[0].plane_world.has_value());
+    EXPECT_NEAR(r1.components[0].plane_world->normal.z(), 1.0, 1e-9);
+    tracker.Update(r1.floor_observations);
+  }
+  ASSERT_TRUE(tracker.Reference().has_value());
+  EXPECT_NEAR(*tracker.Reference(), 0.0, 1e-9);
+  ctx.floor_reference_m = tracker.Reference();
   const std::vector<DetectedPlane> table_frame = {MakePlane(Tilted(0), 0.75)};
   const auto r2 = v.Validate(table_frame, {{0, SemanticClass::kFloor, 0, 1.0}}, ctx);
   EXPECT_TRUE(r2.components.empty());
@@ -233,9 +247,80 @@ TEST(StructuralValidator, TableAloneIsRejectedOnceTheTrackerKnowsTheFloor) {
   EXPECT_EQ(r2.rejected[0].reason, RejectReason::kAboveFloor);
 }
 
+// A sequence that starts at a table: without the floor in view, the camera height prior keeps
+// the table top (0.6 m below a hand-held camera) from becoming the floor, in every frame.
+TEST(StructuralValidator, SequenceStartingAtATableNeverCallsItFloor) {
+  ValidationContext ctx = UprightContext();
+  ctx.T_world_camera = WorldZUpCamera(1.35);
+  ctx.up_world = Eigen::Vector3d::UnitZ();
+  const StructuralValidator v(ValidationConfig{});
+  FloorTracker tracker;
+  for (int i = 0; i < 20; ++i) {
+    ctx.floor_reference_m = tracker.Reference();
+    const auto r =
+        v.Validate({MakePlane(Tilted(0), 0.6, 20000)}, {{0, SemanticClass::kFloor, 0, 1.0}}, ctx);
+    EXPECT_TRUE(r.components.empty()) << "frame " << i;
+    tracker.Update(r.floor_observations);
+  }
+  EXPECT_FALSE(tracker.Reference().has_value());
+  // Then the floor comes into view under the table: it is the floor, the table is not.
+  for (int i = 0; i < 5; ++i) {
+    ctx.floor_reference_m = tracker.Reference();
+    const auto r =
+        v.Validate({MakePlane(Tilted(0), 0.6, 20000), MakePlane(Tilted(0), 1.35, 3000)},
+                   {{0, SemanticClass::kFloor, 0, 1.0}, {1, SemanticClass::kFloor, 1, 1.0}}, ctx);
+    ASSERT_EQ(r.components.size(), 1u);
+    EXPECT_EQ(r.components[0].plane_index, 1);
+    tracker.Update(r.floor_observations);
+  }
+  ASSERT_TRUE(tracker.Reference().has_value());
+  EXPECT_NEAR(*tracker.Reference(), 0.0, 1e-9);
+}
+
+// One early frame with a false floor 30 cm too low (depth distortion, a reflection) does not
+// become the floor: the later true floors are kept, and the low one is rejected.
+TEST(StructuralValidator, OneFalseLowFloorDoesNotRejectTheLaterTrueFloors) {
+  ValidationContext ctx = UprightContext();
+  ctx.T_world_camera = WorldZUpCamera(1.5);
+  ctx.up_world = Eigen::Vector3d::UnitZ();
+  const StructuralValidator v(ValidationConfig{});
+  FloorTracker tracker;
+  for (int i = 0; i < 30; ++i) {
+    ctx.floor_reference_m = tracker.Reference();
+    const double d = i == 2 ? 1.8 : 1.5;  // frame 2: the false low floor
+    const auto r = v.Validate({MakePlane(Tilted(0), d)}, {{0, SemanticClass::kFloor, 0, 1.0}}, ctx);
+    if (i != 2) {
+      EXPECT_EQ(r.components.size(), 1u) << "frame " << i;
+    }
+    tracker.Update(r.floor_observations);
+  }
+  ASSERT_TRUE(tracker.Reference().has_value());
+  EXPECT_NEAR(*tracker.Reference(), 0.0, 1e-9);
+  ctx.floor_reference_m = tracker.Reference();
+  const auto low =
+      v.Validate({MakePlane(Tilted(0), 1.8)}, {{0, SemanticClass::kFloor, 0, 1.0}}, ctx);
+  ASSERT_EQ(low.rejected.size(), 1u);
+  EXPECT_EQ(low.rejected[0].reason, RejectReason::kBelowFloor);
+}
+
+// Without a pose, a small low plane does not beat the real floor as the frame's floor.
+TEST(StructuralValidator, UnposedFrameTakesTheSupportedFloorNotASmallLowOutlier) {
+  const StructuralValidator v(ValidationConfig{});
+  const auto r = v.Validate(
+      {MakePlane(Tilted(0), 1.5, 20000), MakePlane(Tilted(0), 1.9, 500)},
+      {{0, SemanticClass::kFloor, 0, 1.0}, {1, SemanticClass::kFloor, 1, 1.0}}, UprightContext());
+  ASSERT_EQ(r.components.size(), 1u);
+  EXPECT_EQ(r.components[0].plane_index, 0);
+  ASSERT_TRUE(r.floor_height_m.has_value());
+  EXPECT_NEAR(*r.floor_height_m, -1.5, 1e-9);
+  ASSERT_EQ(r.rejected.size(), 1u);
+  EXPECT_EQ(r.rejected[0].reason, RejectReason::kBelowFloor);
+}
+
 TEST(StructuralValidator, KnownCameraHeightRejectsTableWithoutAFloor) {
   ValidationConfig c;
   c.camera_height_m = 1.5;
+  c.min_floor_below_camera_m = 0.2;
   const StructuralValidator v(c);
   const auto res = v.Validate({MakePlane(Tilted(0), 0.75)}, {{0, SemanticClass::kFloor, 0, 1.0}},
                               UprightContext());
@@ -289,7 +374,8 @@ TEST(GeometryLabels, HorizontalIsFloorVerticalIsWallObliqueIsRejected) {
 TEST(EstimateUp, FromFloorOrFromTwoWalls) {
   const ValidationConfig c;
   const Eigen::Vector3d up = Tilted(12);
-  const auto from_floor = EstimateUp({MakePlane(up, 1.5)}, {{0, SemanticClass::kFloor, 0, 1.0}}, c);
+  const auto from_floor = EstimateUp({MakePlane(up, 1.5)}, {{0, SemanticClass::kFloor, 0, 1.0}},
+                                     c.gravity_prior_tol_deg);
   EXPECT_EQ(from_floor.source, UpSource::kFloor);
   EXPECT_LT(std::acos(std::min(1.0, from_floor.up_cam.dot(up))), 1e-6);
   // Two walls, both perpendicular to `up`.
@@ -297,7 +383,8 @@ TEST(EstimateUp, FromFloorOrFromTwoWalls) {
   const Eigen::Vector3d w2 = (Eigen::Vector3d::UnitX() + 0.3 * w1).normalized();
   const auto from_walls =
       EstimateUp({MakePlane(w1, 2.0), MakePlane(w2, 3.0)},
-                 {{0, SemanticClass::kWall, 0, 1.0}, {1, SemanticClass::kWall, 1, 1.0}}, c);
+                 {{0, SemanticClass::kWall, 0, 1.0}, {1, SemanticClass::kWall, 1, 1.0}},
+                 c.gravity_prior_tol_deg);
   EXPECT_EQ(from_walls.source, UpSource::kWalls);
   EXPECT_GT(from_walls.up_cam.dot(up), std::cos(0.5 * M_PI / 180.0));
 }
@@ -590,6 +677,158 @@ TEST(CompletionConfig, ValidateRejectsBadValues) {
   c = CompletionConfig{};
   c.refit_irls_passes = -1;
   EXPECT_THROW(c.Validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace strux::components
+
+namespace strux::components {
+namespace {
+
+// ---- Floor completion from the tracked floor, coplanar merge, ApplyCompletion. ----
+
+/// The kitchen's floor seen only near the camera by the detector (its inliers cut to the rows
+/// below 80 % of the image), with a plane tilted by 5 deg (a distorted far piece), and a second
+/// piece of it that validation dropped: with the tracked floor, the pieces become one component
+/// and the completion refit recovers the floor.
+TEST(CompleteFloorFromTrack, PiecesAndPixelsOfTheTrackedFloorRecoverIt) {
+  KitchenParts k = RenderKitchenParts(testing::KitchenPose());
+  const Eigen::Isometry3d pose = testing::KitchenPose();
+  int floor = -1;
+  for (size_t i = 0; i < k.planes.size(); ++i) {
+    const Plane w = k.planes[i].plane_cam.Transformed(pose);
+    if (w.normal.z() > 0.99 && std::abs(w.d) < 0.05) floor = static_cast<int>(i);
+  }
+  ASSERT_GE(floor, 0);
+  const Plane truth = k.planes[static_cast<size_t>(floor)].plane_cam;
+  const int W = k.lf.frame.depth.width(), H = k.lf.frame.depth.height();
+  // Split the floor's inliers: the bottom rows stay its plane, a band above becomes a second
+  // (rejected) plane, the rest is left to completion.
+  DetectedPlane& near = k.planes[static_cast<size_t>(floor)];
+  DetectedPlane piece = near;
+  std::vector<int32_t> bottom, band;
+  for (const int32_t p : near.inlier_pixels) {
+    if (p / W >= H * 8 / 10)
+      bottom.push_back(p);
+    else if (p / W >= H * 7 / 10)
+      band.push_back(p);
+  }
+  ASSERT_GT(bottom.size(), 200u);
+  ASSERT_GT(band.size(), 200u);
+  near.inlier_pixels = bottom;
+  piece.inlier_pixels = band;
+  const Eigen::Vector3d tilted_n =
+      Eigen::AngleAxisd(5.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()) * truth.normal;
+  near.plane_cam =
+      Plane::FromPointNormal(near.centroid_cam, tilted_n).OrientedToward(Eigen::Vector3d::Zero());
+  k.planes.push_back(piece);
+  const int piece_index = static_cast<int>(k.planes.size()) - 1;
+
+  Component c = WallComponent(k.planes, floor);
+  c.label = SemanticClass::kFloor;
+  std::vector<Component> comps{c};
+  std::vector<RejectedPlane> rejected{
+      {piece_index, piece.plane_cam, SemanticClass::kFloor, RejectReason::kFloorNotHorizontal}};
+  const CompletionConfig cfg;
+  const SensorConfig sensor;
+  AbsorbTrackedFloorPieces(k.planes, truth, sensor, cfg, &comps, &rejected);
+  ASSERT_EQ(comps.size(), 1u);
+  EXPECT_TRUE(rejected.empty());
+  EXPECT_EQ(comps[0].plane_indices, (std::vector<int>{floor, piece_index}));
+  CompletionResult r =
+      CompleteComponents(k.planes, comps, Image<uint8_t>(), k.lf.frame.depth, k.lf.frame.camera, 1,
+                         -Eigen::Vector3d::UnitY(), sensor, cfg);
+  EXPECT_TRUE(r.pixels[0].empty());  // no labels: nothing completed by class
+  CompleteFloorFromTrack(k.planes, comps, truth, k.lf.frame.depth, k.lf.frame.camera, 1, sensor,
+                         cfg, &r);
+  ASSERT_GT(r.pixels[0].size(), 1000u);
+  size_t on_floor = 0;
+  const int floor_rect = testing::RectOf(k.lf, k.planes[static_cast<size_t>(floor)]);
+  for (const int32_t p : r.pixels[0])
+    on_floor += k.lf.rect_index[static_cast<size_t>(p)] == floor_rect;
+  EXPECT_GT(on_floor, r.pixels[0].size() * 95 / 100);  // floor pixels, not the table or cupboard
+  const auto finished = ApplyCompletion(k.planes, comps, r, {0}, k.lf.frame.depth,
+                                        k.lf.frame.camera, pose, sensor, cfg);
+  ASSERT_EQ(finished.kept.size(), 1u);
+  EXPECT_LT(finished.kept[0].plane_cam.AngleDeg(truth), 0.5);  // was 5 deg off
+  EXPECT_NEAR(finished.kept[0].plane_cam.d, truth.d, 0.01);
+  ASSERT_TRUE(finished.kept[0].plane_world.has_value());
+  EXPECT_GT(finished.kept[0].plane_world->normal.z(), 0.999);
+  // Off: nothing is absorbed or added.
+  CompletionConfig off = cfg;
+  off.complete_floor_from_track = false;
+  std::vector<Component> comps2{c};
+  std::vector<RejectedPlane> rejected2 = {
+      {piece_index, piece.plane_cam, SemanticClass::kFloor, RejectReason::kFloorNotHorizontal}};
+  AbsorbTrackedFloorPieces(k.planes, truth, sensor, off, &comps2, &rejected2);
+  EXPECT_EQ(rejected2.size(), 1u);
+  EXPECT_EQ(comps2[0].plane_indices.size(), 1u);
+}
+
+/// ApplyCompletion drops a wall with a free top (each of its planes, with the reason) and one
+/// the free-top memory marked, and keeps the rest.
+TEST(ApplyCompletion, DropsFreeTopWallsWithTheirReasons) {
+  KitchenParts k = RenderKitchenParts(testing::KitchenPose());
+  ASSERT_GE(k.wall, 0);
+  ASSERT_GE(k.front, 0);
+  std::vector<Component> comps{WallComponent(k.planes, k.wall), WallComponent(k.planes, k.front),
+                               WallComponent(k.planes, k.wall)};
+  CompletionResult r;
+  r.pixels.resize(3);
+  r.stats.resize(3);
+  r.top_edge = {TopEdge::kClosed, TopEdge::kFree, TopEdge::kUnknown};
+  const auto f = ApplyCompletion(k.planes, comps, r, {0, 0, 1}, k.lf.frame.depth, k.lf.frame.camera,
+                                 std::nullopt, SensorConfig{}, CompletionConfig{});
+  ASSERT_EQ(f.kept.size(), 1u);
+  EXPECT_EQ(f.kept[0].plane_index, k.wall);
+  ASSERT_EQ(f.rejected.size(), 2u);
+  EXPECT_EQ(f.rejected[0].plane_index, k.front);
+  EXPECT_EQ(f.rejected[0].reason, RejectReason::kWallFreeTop);
+  EXPECT_EQ(f.rejected[1].reason, RejectReason::kWallFreeTopSeen);
+}
+
+/// A wall seen either side of a door (two planes of one infinite plane) and a chair in front of
+/// it: one wall component; a parallel wall 10 cm behind it stays separate.
+TEST(MergeCoplanarComponents, OneComponentPerPlane) {
+  auto piece = [](double x, double d, int inliers) {
+    DetectedPlane p;
+    p.plane_cam = Plane{{0, 0, -1}, d};
+    p.centroid_cam = Eigen::Vector3d(x, 0.0, d);
+    p.inlier_pixels.assign(static_cast<size_t>(inliers), 0);
+    for (int i = 0; i < 50; ++i) p.stats.Add(Eigen::Vector3d(x + 0.01 * i, 0.02 * (i % 7), d));
+    return p;
+  };
+  // Left of the door, right of the door (1 cm off: noise), and a partition 10 cm behind.
+  const std::vector<DetectedPlane> planes{piece(-1.0, 3.0, 4000), piece(1.2, 3.01, 2500),
+                                          piece(0.2, 3.1, 800)};
+  std::vector<Component> comps;
+  for (int i = 0; i < 3; ++i) {
+    Component c;
+    c.label = SemanticClass::kWall;
+    c.plane_index = i;
+    c.plane_indices = {i};
+    c.plane_cam = planes[static_cast<size_t>(i)].plane_cam;
+    c.centroid_cam = planes[static_cast<size_t>(i)].centroid_cam;
+    c.inliers = static_cast<int>(planes[static_cast<size_t>(i)].inlier_pixels.size());
+    comps.push_back(c);
+  }
+  const CoplanarMergeOptions opt;
+  const DepthNoiseModel noise;
+  const auto merged = MergeCoplanarComponents(planes, comps, opt, noise, std::nullopt);
+  ASSERT_EQ(merged.size(), 2u);
+  EXPECT_EQ(merged[0].plane_indices, (std::vector<int>{0, 1}));
+  EXPECT_EQ(merged[0].inliers, 6500);
+  EXPECT_NEAR(merged[0].plane_cam.d, 3.005, 0.006);
+  EXPECT_EQ(merged[1].plane_indices, (std::vector<int>{2}));
+  // Walls off: the door splits the wall again.
+  CoplanarMergeOptions no_walls = opt;
+  no_walls.walls = false;
+  EXPECT_EQ(MergeCoplanarComponents(planes, comps, no_walls, noise, std::nullopt).size(), 3u);
+  // The tolerance grows with sigma(z): the same pieces 4 cm apart merge at 5 m, not at 1 m.
+  EXPECT_TRUE(Coplanar(Plane{{0, 0, -1}, 5.0}, {0, 0, 5.0}, Plane{{0, 0, -1}, 5.04}, {1, 0, 5.04},
+                       opt, noise));
+  EXPECT_FALSE(Coplanar(Plane{{0, 0, -1}, 1.0}, {0, 0, 1.0}, Plane{{0, 0, -1}, 1.04}, {1, 0, 1.04},
+                        opt, noise));
 }
 
 }  // namespace

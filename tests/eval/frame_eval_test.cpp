@@ -74,6 +74,62 @@ TEST(EvaluateFrame, DuplicatesAreFalsePositivesSmallComponentsDontCare) {
   EXPECT_EQ(c.ignored, 2);
 }
 
+/// Issue 9: a second predicted component on an already matched ground-truth wall is a false
+/// positive (a duplicate), whichever order the detections come in and however the wall is
+/// shared between them; a third one is a second false positive.
+TEST(EvaluateFrame, SecondComponentOnAMatchedWallIsAFalsePositive) {
+  Fixture f;
+  f.Paint(0, 7, 1);   // 70 % of the wall
+  f.Paint(7, 10, 2);  // the other 30 %: still above min_coverage
+  const DetectionView big{"wall", Plane{{0, 0, -1}, 3.0}, 1};
+  const DetectionView small{"wall", Plane{{0, 0, -1}, 3.02}, 2};
+  for (const auto& det : {std::vector<DetectionView>{big, small}, {small, big}}) {
+    const Counts c = EvaluateFrame(f.gt, f.gt_img, det, f.mask, Cfg());
+    EXPECT_EQ(c.tp, 1);
+    EXPECT_EQ(c.tp_det, 1);
+    EXPECT_EQ(c.fp, 1);
+    EXPECT_EQ(c.ignored, 0);
+    EXPECT_DOUBLE_EQ(c.Precision(), 0.5);
+  }
+  Fixture g;
+  g.Paint(0, 4, 1);
+  g.Paint(4, 7, 2);
+  g.Paint(7, 10, 3);
+  const Counts c =
+      EvaluateFrame(g.gt, g.gt_img, {big, small, DetectionView{"wall", Plane{{0, 0, -1}, 3.0}, 3}},
+                    g.mask, Cfg());
+  EXPECT_EQ(c.tp, 1);
+  EXPECT_EQ(c.tp_det, 1);
+  EXPECT_EQ(c.fp, 2);
+}
+
+/// A duplicate stays a false positive when it also covers a small ("don't care") coplanar
+/// component, e.g. the sliver of wall on the far side of a door; a detection on that sliver alone
+/// is still ignored. (Before issue 9 the duplicate was ignored.)
+TEST(EvaluateFrame, DuplicateTouchingADontCareComponentIsStillAFalsePositive) {
+  Fixture f;
+  for (int v = 0; v < 10; ++v)
+    for (int u = 8; u < 10; ++u) f.gt_img.at(u, v) = 2;  // 20 px of wall 2 on wall 0's plane
+  f.gt[0].pixels = 80;
+  f.gt.push_back({2, "wall", Plane{{0, 0, -1}, 3.0}, 20});
+  f.Paint(0, 5, 1);   // 50 of wall 0's 80 pixels
+  f.Paint(5, 10, 2);  // 30 of wall 0 (37.5 %) and all of wall 2
+  const std::vector<DetectionView> det = {{"wall", Plane{{0, 0, -1}, 3.0}, 1},
+                                          {"wall", Plane{{0, 0, -1}, 3.0}, 2}};
+  Counts c = EvaluateFrame(f.gt, f.gt_img, det, f.mask, Cfg());  // wall 2 is below 50 px
+  EXPECT_EQ(c.visible, 2);                                       // wall 0 and the floor
+  EXPECT_EQ(c.tp, 1);
+  EXPECT_EQ(c.tp_det, 1);
+  EXPECT_EQ(c.fp, 1);
+  EXPECT_EQ(c.ignored, 0);
+  Fixture g = f;
+  g.mask = Image<uint16_t>(20, 10, 1, 0);
+  g.Paint(8, 10, 1);  // only the sliver
+  c = EvaluateFrame(g.gt, g.gt_img, {det[0]}, g.mask, Cfg());
+  EXPECT_EQ(c.fp, 0);
+  EXPECT_EQ(c.ignored, 1);
+}
+
 TEST(EvaluateFrame, SizeMismatchThrows) {
   Fixture f;
   EXPECT_THROW(EvaluateFrame(f.gt, f.gt_img, {}, Image<uint16_t>(5, 5, 1, 0), Cfg()),

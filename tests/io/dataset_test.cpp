@@ -248,6 +248,68 @@ TEST(TumDataset, ReadsGravityAndDepthOnlySequences) {
   EXPECT_EQ(ds->Read(1).color_name, "");
 }
 
+/// groundtruth.txt covering the fixture's frames (WriteSimpleTum: t = 1.0 s + i / 30).
+void WriteGroundTruth(const std::string& dir, double t0 = 0.5, double t1 = 2.0) {
+  WriteText(dir + "/groundtruth.txt",
+            "# ground truth trajectory\n# timestamp tx ty tz qx qy qz qw\n" + std::to_string(t0) +
+                " 1.3 0.6 1.6 0 0 0 1\n" + std::to_string(t1) + " 1.4 0.6 1.6 0 0 0 1\n");
+}
+
+TEST(TumDataset, FreiburgGroundTruthIsInAZUpMotionCaptureFrame) {
+  TempDir tmp;
+  for (const char* name : {"rgbd_dataset_freiburg1_desk", "rgbd_dataset_freiburg2_pioneer_360",
+                           "RGBD_Dataset_Freiburg3_long_office_household"}) {
+    const std::string dir = tmp.Sub(name);
+    strux::testing::WriteSimpleTum(dir, 2);
+    WriteGroundTruth(dir);
+    for (const std::string& spec : {"tum:" + dir, "tum:" + dir + "/"}) {
+      const auto ds = OpenDataset(spec);
+      ASSERT_TRUE(ds->Read(0).T_world_camera.has_value()) << spec;
+      ASSERT_TRUE(ds->GravityWorld().has_value()) << spec;
+      EXPECT_TRUE(ds->GravityWorld()->isApprox(Eigen::Vector3d(0, 0, -1))) << spec;
+    }
+    // A gravity.txt beats the assumption; the option turns it off.
+    WriteText(dir + "/gravity.txt", "0 -2 0\n");
+    EXPECT_TRUE(OpenDataset("tum:" + dir)->GravityWorld()->isApprox(Eigen::Vector3d(0, -1, 0)));
+    fs::remove(dir + "/gravity.txt");
+    DatasetOptions off;
+    off.tum_mocap_gravity = false;
+    EXPECT_FALSE(OpenDataset("tum:" + dir, off)->GravityWorld().has_value());
+  }
+}
+
+TEST(TumDataset, MotionCaptureGravityNeedsFreiburgGroundTruthPoses) {
+  TempDir tmp;
+  auto gravity = [&](const std::string& spec) { return OpenDataset(spec)->GravityWorld(); };
+  // No ground truth: no poses, no world frame.
+  const std::string fr1 = tmp.Sub("rgbd_dataset_freiburg1_xyz");
+  strux::testing::WriteSimpleTum(fr1, 2);
+  EXPECT_FALSE(gravity("tum:" + fr1).has_value());
+  // Ground truth that covers no frame (10 s to 20 s): the poses are not used.
+  WriteGroundTruth(fr1, 10.0, 20.0);
+  EXPECT_FALSE(OpenDataset("tum:" + fr1)->Read(0).T_world_camera.has_value());
+  EXPECT_FALSE(gravity("tum:" + fr1).has_value());
+  // Not a Freiburg sequence folder, or read as ICL-NUIM: the frame of the poses is unknown.
+  for (const char* name : {"fr1_desk", "my_rgbd_dataset_freiburg1_desk", "rgbd_dataset_freiburg4_x",
+                           "rgbd_dataset_freiburg"}) {
+    const std::string dir = tmp.Sub(name);
+    strux::testing::WriteSimpleTum(dir, 2);
+    WriteGroundTruth(dir);
+    ASSERT_TRUE(OpenDataset("tum:" + dir)->Read(0).T_world_camera.has_value()) << name;
+    EXPECT_FALSE(gravity("tum:" + dir).has_value()) << name;
+  }
+  const std::string icl = tmp.Sub("rgbd_dataset_freiburg2_desk");
+  strux::testing::WriteSimpleTum(icl, 2);
+  WriteGroundTruth(icl);
+  EXPECT_FALSE(gravity("icl:" + icl).has_value());
+  EXPECT_TRUE(gravity("tum:" + icl).has_value());
+  // A Freiburg folder posed by an ICL-NUIM trajectory file is not the motion-capture frame.
+  fs::remove(icl + "/groundtruth.txt");
+  WriteText(icl + "/traj0.gt.freiburg", "0.5 0 0 0 0 0 0 1\n2.0 1 0 0 0 0 0 1\n");
+  ASSERT_TRUE(OpenDataset("tum:" + icl)->Read(0).T_world_camera.has_value());
+  EXPECT_FALSE(gravity("tum:" + icl).has_value());
+}
+
 TEST(TumDataset, IsLazy) {
   TempDir tmp;
   const std::string dir = tmp.Sub("seq");

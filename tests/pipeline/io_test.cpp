@@ -22,7 +22,7 @@ TEST(PipelineConfigYaml, RoundTripsEveryField) {
   c.semantic.sample_angle_deg = 0.5;
   c.fusion.min_overlap = 0.45;
   c.validation.step_height_m = 0.3;
-  c.validation.merge_coplanar_walls = true;
+  c.validation.merge.walls = false;
   c.keyframes.mode = KeyframeMode::kMotion;
   c.keyframes.every_n = 4;
   const std::string text = io::ConfigToYaml(c);
@@ -30,7 +30,7 @@ TEST(PipelineConfigYaml, RoundTripsEveryField) {
   EXPECT_EQ(io::ConfigToYaml(back), text);
   EXPECT_EQ(back.semantic.sample_angle_deg, 0.5);
   EXPECT_EQ(back.keyframes.mode, KeyframeMode::kMotion);
-  EXPECT_TRUE(back.validation.merge_coplanar_walls);
+  EXPECT_FALSE(back.validation.merge.walls);
   EXPECT_THROW(io::ConfigFromYaml<PipelineConfig>(YAML::Load("fusion: {min_overlap: 2}"), "t"),
                io::InputError);
 }
@@ -138,8 +138,11 @@ TEST(RedKitchen, GeometryOnlyNeverCallsTableOrCounterFloor) {
       floor_heights.push_back(up_world.dot(foot));
     }
     frames_with_floor += has_floor;
+    // The table top and the counter: above the floor, or too close below the camera for the
+    // camera height prior (the check that comes first).
     for (const auto& rj : r.rejected)
-      above_floor_rejections += rj.reason == components::RejectReason::kAboveFloor;
+      above_floor_rejections += rj.reason == components::RejectReason::kAboveFloor ||
+                                rj.reason == components::RejectReason::kFloorNotBelowCamera;
   }
   EXPECT_EQ(frames_with_floor, ds->size());  // the floor is seen in every frame of this clip
   const double lowest = *std::min_element(floor_heights.begin(), floor_heights.end());

@@ -167,7 +167,8 @@ TEST(Pipeline, FreeTopMemoryRejectsCupboardFrontWhoseTopLeftTheView) {
 }
 
 /// Without segmentation (the `none` ablation) the table top is still no floor (it is a step
-/// above the lowest floor), but vertical furniture fronts pass as walls.
+/// above the floor, and 0.75 m below a camera at 1.5 m: under its height prior), but vertical
+/// furniture fronts pass as walls.
 TEST(Pipeline, GeometryOnlyRejectsTableTop) {
   const auto seq = KitchenSequence(1);
   Pipeline p(PipelineConfig{}, ClassMap::Preset("nyu40"));
@@ -184,8 +185,10 @@ TEST(Pipeline, GeometryOnlyRejectsTableTop) {
                   .label,
               testing::kNyuFloor);
   }
+  // Above the floor, or (first) too close below the camera for its height prior.
   for (const auto& rj : r.rejected)
-    table_rejected |= rj.reason == components::RejectReason::kAboveFloor;
+    table_rejected |= rj.reason == components::RejectReason::kAboveFloor ||
+                      rj.reason == components::RejectReason::kFloorNotBelowCamera;
   EXPECT_EQ(floors, 1);
   EXPECT_TRUE(table_rejected);
 }
