@@ -274,15 +274,149 @@ void AbsorbFloorPieces(const std::vector<DetectedPlane>& planes, int target, con
 
 }  // namespace
 
+namespace {
+
+/// Heights (along up_cam, camera-relative, metres) of a component's points, and the share of
+/// its columns whose topmost pixel is in the image's top rows (the wall leaves the image).
+struct ComponentHeights {
+  std::vector<double> heights;
+  double top_at_border = 0.0;
+};
+
+ComponentHeights HeightsOf(const std::vector<DetectedPlane>& planes, const Component& c,
+                           const std::vector<int32_t>& completed, const DepthImage& depth,
+                           const PinholeCamera& camera, int stride_px,
+                           const Eigen::Vector3d& up_cam) {
+  ComponentHeights out;
+  const int W = depth.width(), H = depth.height();
+  std::vector<int> top(static_cast<size_t>(W), H);
+  auto visit = [&](const std::vector<int32_t>& pixels) {
+    for (const int32_t px : pixels) {
+      if (px < 0 || px >= W * H) continue;
+      const double z = depth.MetresAt(static_cast<size_t>(px));
+      if (!(z > 0.0)) continue;
+      out.heights.push_back(up_cam.dot(camera.Backproject(px % W, px / W, z)));
+      top[static_cast<size_t>(px % W)] = std::min(top[static_cast<size_t>(px % W)], px / W);
+    }
+  };
+  for (const int pi : c.plane_indices) visit(planes[static_cast<size_t>(pi)].inlier_pixels);
+  visit(completed);
+  int columns = 0, at_border = 0;
+  for (const int v : top) {
+    if (v >= H) continue;
+    ++columns;
+    at_border += v <= 2 * stride_px;
+  }
+  out.top_at_border = columns > 0 ? static_cast<double>(at_border) / columns : 0.0;
+  return out;
+}
+
+/// True when an up-facing horizontal plane of `planes` lies at height `top_cam` (camera-relative
+/// along up_cam) within the tolerance, its centroid within reach of `wall_cam`.
+bool SurfaceOnTop(const std::vector<DetectedPlane>& planes, const Plane& wall_cam, double top_cam,
+                  const Eigen::Vector3d& up_cam, const CompletionConfig& config) {
+  const double cos_horizontal = std::cos(10.0 * M_PI / 180.0);
+  for (const auto& p : planes) {
+    if (p.plane_cam.normal.dot(up_cam) < cos_horizontal) continue;  // faces up (to the camera)
+    if (std::abs(up_cam.dot(p.centroid_cam) - top_cam) > config.furniture_surface_tol_m) continue;
+    if (std::abs(wall_cam.SignedDistance(p.centroid_cam)) > config.furniture_surface_reach_m)
+      continue;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+void FurnitureTopTest(const std::vector<DetectedPlane>& planes,
+                      const std::vector<Component>& components, const DepthImage& depth,
+                      const PinholeCamera& camera, int stride_px, const Eigen::Vector3d& up_cam,
+                      std::optional<double> floor_height_cam_m, const CompletionConfig& config,
+                      CompletionResult* result) {
+  if (!config.reject_furniture_height_walls || !floor_height_cam_m || stride_px < 1) return;
+  for (size_t ci = 0; ci < components.size(); ++ci) {
+    const Component& c = components[ci];
+    if (c.label != SemanticClass::kWall || result->top_edge[ci] == TopEdge::kFree) continue;
+    ComponentHeights h = HeightsOf(planes, c, result->pixels[ci], depth, camera, stride_px, up_cam);
+    if (h.heights.size() < 20 || h.top_at_border > 0.3) continue;  // leaves the image upward
+    const size_t k = h.heights.size() * 95 / 100;
+    std::nth_element(h.heights.begin(), h.heights.begin() + static_cast<long>(k), h.heights.end());
+    const double top_cam = h.heights[k];
+    if (top_cam - *floor_height_cam_m >= config.furniture_max_top_m) continue;
+    if (SurfaceOnTop(planes, c.plane_cam, top_cam, up_cam, config))
+      result->top_edge[ci] = TopEdge::kFurniture;
+  }
+}
+
 void AbsorbTrackedFloorPieces(const std::vector<DetectedPlane>& planes,
                               const Plane& tracked_floor_cam, const SensorConfig& sensor,
-                              const CompletionConfig& config, std::vector<Component>* components,
+                              const CompletionConfig& config,
+                              const std::optional<Eigen::Isometry3d>& T_world_camera,
+                              std::vector<Component>* components,
                               std::vector<RejectedPlane>* rejected) {
   if (!config.complete_floor_from_track) return;
   const Plane floor = tracked_floor_cam.OrientedToward(Eigen::Vector3d::Zero());
-  const int target = TrackedFloorComponent(*components, floor, config);
-  if (target >= 0) AbsorbFloorPieces(planes, target, floor, sensor, config, components, rejected);
+  int target = TrackedFloorComponent(*components, floor, config);
+  if (target < 0) {
+    // No floor component: the largest dropped piece of the tracked floor becomes it.
+    const RejectedPlane* best = nullptr;
+    for (const RejectedPlane& r : *rejected) {
+      const DetectedPlane& p = planes[static_cast<size_t>(r.plane_index)];
+      if (r.label == SemanticClass::kWall || !OnTrackedFloor(p, floor, sensor, config)) continue;
+      if (!best || p.inlier_pixels.size() >
+                       planes[static_cast<size_t>(best->plane_index)].inlier_pixels.size())
+        best = &r;
+    }
+    if (!best) return;
+    const DetectedPlane& p = planes[static_cast<size_t>(best->plane_index)];
+    Component c;
+    c.label = SemanticClass::kFloor;
+    c.plane_index = best->plane_index;
+    c.plane_indices = {best->plane_index};
+    c.plane_cam = p.plane_cam;
+    c.centroid_cam = p.centroid_cam;
+    if (T_world_camera) c.plane_world = p.plane_cam.Transformed(*T_world_camera);
+    c.inliers = static_cast<int>(p.inlier_pixels.size());
+    const int index = best->plane_index;
+    rejected->erase(std::remove_if(rejected->begin(), rejected->end(),
+                                   [&](const RejectedPlane& r) { return r.plane_index == index; }),
+                    rejected->end());
+    components->push_back(std::move(c));
+    target = static_cast<int>(components->size()) - 1;
+  }
+  AbsorbFloorPieces(planes, target, floor, sensor, config, components, rejected);
+  std::sort(components->begin(), components->end(),
+            [](const Component& a, const Component& b) { return a.plane_index < b.plane_index; });
 }
+
+namespace {
+
+/// The free grid pixels (not in `taken`) within max(track_band_m, the noise band) of `plane`.
+void CollectBand(const DepthImage& depth, const PinholeCamera& camera, int s,
+                 const std::vector<uint8_t>& taken, const Plane& plane, const SensorConfig& sensor,
+                 const CompletionConfig& config, std::vector<int32_t>* pixels, PlaneStats* stats) {
+  const int W = depth.width();
+  const int gw = (W + s - 1) / s, gh = (depth.height() + s - 1) / s;
+  pixels->clear();
+  *stats = PlaneStats{};
+  for (int gv = 0; gv < gh; ++gv) {
+    for (int gu = 0; gu < gw; ++gu) {
+      if (taken[static_cast<size_t>(gv) * gw + gu]) continue;
+      const int u = gu * s, v = gv * s;
+      const size_t i = static_cast<size_t>(v) * W + u;
+      const double z = depth.MetresAt(i);
+      if (!(z >= sensor.min_depth_m && z <= sensor.max_depth_m)) continue;
+      const Eigen::Vector3d p = camera.Backproject(u, v, z);
+      const double band = std::clamp(config.sigma_factor * sensor.depth_noise.Sigma(z),
+                                     config.min_band_m, config.max_band_m);
+      if (std::abs(plane.SignedDistance(p)) > std::max(band, config.track_band_m)) continue;
+      pixels->push_back(static_cast<int32_t>(i));
+      stats->Add(p);
+    }
+  }
+}
+
+}  // namespace
 
 void CompleteFloorFromTrack(const std::vector<DetectedPlane>& planes,
                             const std::vector<Component>& components,
@@ -294,28 +428,27 @@ void CompleteFloorFromTrack(const std::vector<DetectedPlane>& planes,
   const int target = TrackedFloorComponent(components, floor, config);
   if (target < 0) return;
   const int W = depth.width(), s = stride_px;
-  const int gw = (W + s - 1) / s, gh = (depth.height() + s - 1) / s;
+  const int gw = (W + s - 1) / s;
   std::vector<uint8_t> taken = ClaimedCells(planes, W, depth.height(), s);
   for (const auto& pixels : result->pixels) {
     for (const int32_t px : pixels) taken[static_cast<size_t>(px / W / s) * gw + (px % W) / s] = 1;
   }
   auto& out_pixels = result->pixels[static_cast<size_t>(target)];
   auto& out_stats = result->stats[static_cast<size_t>(target)];
-  for (int gv = 0; gv < gh; ++gv) {
-    for (int gu = 0; gu < gw; ++gu) {
-      if (taken[static_cast<size_t>(gv) * gw + gu]) continue;
-      const int u = gu * s, v = gv * s;
-      const size_t i = static_cast<size_t>(v) * W + u;
-      const double z = depth.MetresAt(i);
-      if (!(z >= sensor.min_depth_m && z <= sensor.max_depth_m)) continue;
-      const Eigen::Vector3d p = camera.Backproject(u, v, z);
-      const double band = std::clamp(config.sigma_factor * sensor.depth_noise.Sigma(z),
-                                     config.min_band_m, config.max_band_m);
-      if (std::abs(floor.SignedDistance(p)) > std::max(band, config.track_band_m)) continue;
-      out_pixels.push_back(static_cast<int32_t>(i));
-      out_stats.Add(p);
-    }
+  std::vector<int32_t> band_pixels;
+  PlaneStats band_stats;
+  CollectBand(depth, camera, s, taken, floor, sensor, config, &band_pixels, &band_stats);
+  // The tracked floor is a few cm / 1-2 deg off this frame's floor (pose error, depth
+  // distortion): collect once more around the fit of the component and the first collection.
+  PlaneStats all = band_stats;
+  for (const int pi : components[static_cast<size_t>(target)].plane_indices)
+    all.Merge(planes[static_cast<size_t>(pi)].stats);
+  if (const auto fit = all.Fit();
+      fit && all.count >= 3.0 && fit->plane.AngleDeg(floor) <= config.max_refit_angle_deg) {
+    CollectBand(depth, camera, s, taken, fit->plane, sensor, config, &band_pixels, &band_stats);
   }
+  out_pixels.insert(out_pixels.end(), band_pixels.begin(), band_pixels.end());
+  out_stats.Merge(band_stats);
   std::sort(out_pixels.begin(), out_pixels.end());
 }
 
@@ -372,9 +505,11 @@ FinishedComponents ApplyCompletion(const std::vector<DetectedPlane>& planes,
   FinishedComponents out;
   for (size_t i = 0; i < components.size(); ++i) {
     Component& c = components[i];
-    if (completed.top_edge[i] == TopEdge::kFree || seen_free[i]) {
-      const auto reason =
-          seen_free[i] ? RejectReason::kWallFreeTopSeen : RejectReason::kWallFreeTop;
+    const TopEdge top = completed.top_edge[i];
+    if (top == TopEdge::kFree || top == TopEdge::kFurniture || seen_free[i]) {
+      const auto reason = top == TopEdge::kFurniture ? RejectReason::kWallFurnitureTop
+                          : top == TopEdge::kFree    ? RejectReason::kWallFreeTop
+                                                     : RejectReason::kWallFreeTopSeen;
       for (const int pi : c.plane_indices)
         out.rejected.push_back({pi, planes[static_cast<size_t>(pi)].plane_cam, c.label, reason});
       continue;

@@ -63,8 +63,13 @@ struct CompletionConfig {
                                        ///< x inlier stride; 8 columns of 2 px at f 525).
   double min_decided_fraction = 0.3;   ///< ... and this share of the columns it spans.
   double max_roll_deg = 30.0;          ///< Test only when image up is within this of world up.
-  bool complete_floor_from_track = true;  ///< Posed: complete the floor from the tracked floor
-                                          ///< (CompleteFloorFromTrack), in every segmenter mode.
+  bool reject_furniture_height_walls = true;  ///< Run FurnitureTopTest on walls.
+  double furniture_max_top_m = 1.5;  ///< A visible top edge below this height above the floor...
+  double furniture_surface_tol_m = 0.15;   ///< ... with an up-facing horizontal plane within this
+                                           ///< of its height ...
+  double furniture_surface_reach_m = 1.0;  ///< ... and within this of the wall's plane, metres.
+  bool complete_floor_from_track = true;   ///< Posed: complete the floor from the tracked floor
+                                           ///< (CompleteFloorFromTrack), in every segmenter mode.
   double track_band_m = 0.03;  ///< ... within this of the tracked floor at least (pose error and
                                ///< depth distortion of a few cm), metres.
 
@@ -92,6 +97,10 @@ struct CompletionConfig {
     if (!(min_decided_fraction >= 0.0 && min_decided_fraction <= 1.0))
       fail("min_decided_fraction: must be in [0, 1]");
     if (!(max_roll_deg > 0.0 && max_roll_deg <= 90.0)) fail("max_roll_deg: must be in (0, 90]");
+    if (!(furniture_max_top_m > 0.0 && furniture_max_top_m < 5.0))
+      fail("furniture_max_top_m: must be in (0, 5) m");
+    if (!(furniture_surface_tol_m > 0.0 && furniture_surface_reach_m > 0.0))
+      fail("furniture_surface_tol_m / furniture_surface_reach_m: must be > 0");
     if (!(track_band_m >= 0.0 && track_band_m <= max_band_m))
       fail("track_band_m: must be in [0, max_band_m]");
   }
@@ -113,6 +122,10 @@ struct CompletionConfig {
     v("min_top_width_deg", self.min_top_width_deg);
     v("min_decided_fraction", self.min_decided_fraction);
     v("max_roll_deg", self.max_roll_deg);
+    v("reject_furniture_height_walls", self.reject_furniture_height_walls);
+    v("furniture_max_top_m", self.furniture_max_top_m);
+    v("furniture_surface_tol_m", self.furniture_surface_tol_m);
+    v("furniture_surface_reach_m", self.furniture_surface_reach_m);
     v("complete_floor_from_track", self.complete_floor_from_track);
     v("track_band_m", self.track_band_m);
   }
@@ -120,9 +133,11 @@ struct CompletionConfig {
 
 /// What the free-top test saw above a wall's top edge.
 enum class TopEdge {
-  kUnknown,  ///< Not decided: not a wall, the top edge out of view, or too few columns.
-  kClosed,   ///< Ceiling or nearer surfaces above the edge: consistent with a room wall.
-  kFree,     ///< Something behind the continued plane above the edge: not a room wall.
+  kUnknown,    ///< Not decided: not a wall, the top edge out of view, or too few columns.
+  kClosed,     ///< Ceiling or nearer surfaces above the edge: consistent with a room wall.
+  kFree,       ///< Something behind the continued plane above the edge: not a room wall.
+  kFurniture,  ///< The top edge is in view at furniture height, under an up-facing horizontal
+               ///< surface at that height (a counter on cabinets, a desk): furniture.
 };
 
 /// Output of CompleteComponents().
@@ -150,15 +165,36 @@ CompletionResult CompleteComponents(const std::vector<DetectedPlane>& planes,
                                     const Eigen::Vector3d& up_cam, const SensorConfig& sensor,
                                     const CompletionConfig& config);
 
+/// The furniture-height test (issue: cabinets, counters and desks are not walls): a wall bounds
+/// the room up to the ceiling, so its visible top edge is at the ceiling or out of view. A
+/// "wall" whose top edge is in view (in most of its columns the topmost pixel is not at the image
+/// top) below furniture_max_top_m above the floor, with an up-facing horizontal plane of `planes`
+/// within furniture_surface_tol_m of that height and within furniture_surface_reach_m of its plane
+/// (the counter top it carries, a desk top), is furniture: its top_edge becomes kFurniture. The
+/// free-top test cannot see this when the counter overhangs the front (the walk up meets the
+/// counter's edge, nearer than the front: "closed"). The top edge height is the 95th percentile
+/// of the heights (along `up_cam`) of the component's inliers and completed pixels.
+/// `floor_height_cam_m` is the floor's height relative to the camera centre along `up_cam` (< 0);
+/// without it nothing is decided. Runs after CompleteComponents on its result.
+void FurnitureTopTest(const std::vector<DetectedPlane>& planes,
+                      const std::vector<Component>& components, const DepthImage& depth,
+                      const PinholeCamera& camera, int stride_px, const Eigen::Vector3d& up_cam,
+                      std::optional<double> floor_height_cam_m, const CompletionConfig& config,
+                      CompletionResult* result);
+
 /// Before completion, with the sequence's floor (posed frames, FloorTracker): the pieces of the
 /// tracked floor `tracked_floor_cam` (camera frame) that validation dropped (a far piece tilted
 /// by depth distortion, one measured off the floor height) and the other floor components on it
 /// join the largest floor component within max_refit_angle_deg of it. A piece: not labelled
 /// wall, normal within max_refit_angle_deg of the tracked floor, centroid within
-/// max(track_band_m, the noise band). Their rejections are removed from `rejected`.
+/// max(track_band_m, the noise band). Their rejections are removed from `rejected`. Without a
+/// floor component, the largest such piece becomes one (world plane from `T_world_camera`).
+/// Components stay sorted by plane_index.
 void AbsorbTrackedFloorPieces(const std::vector<DetectedPlane>& planes,
                               const Plane& tracked_floor_cam, const SensorConfig& sensor,
-                              const CompletionConfig& config, std::vector<Component>* components,
+                              const CompletionConfig& config,
+                              const std::optional<Eigen::Isometry3d>& T_world_camera,
+                              std::vector<Component>* components,
                               std::vector<RejectedPlane>* rejected);
 
 /// Completion of the floor from the sequence's floor (posed frames, FloorTracker): the floor
@@ -199,7 +235,8 @@ struct FinishedComponents {
   std::vector<RejectedPlane> rejected;  ///< The planes of the walls dropped by the free-top test.
 };
 
-/// Stage 4b's verdicts applied: a wall whose top edge is free (completed.top_edge) or that
+/// Stage 4b's verdicts applied: a wall whose top edge is free or at furniture height
+/// (completed.top_edge: kWallFreeTop / kWallFurnitureTop) or that
 /// `seen_free` marks (1 per component: the free-top memory's verdict, free_top_memory.hpp) is
 /// dropped, each of its planes rejected as kWallFreeTop / kWallFreeTopSeen; every other
 /// component takes its completed pixels and, when RefitCompletedComponent gives one, the refitted
@@ -218,7 +255,9 @@ namespace strux {
 template <>
 struct EnumNames<components::TopEdge> {
   using T = components::TopEdge;
-  static constexpr std::array<std::pair<T, const char*>, 3> kTable{
-      {{T::kUnknown, "unknown"}, {T::kClosed, "closed"}, {T::kFree, "free"}}};
+  static constexpr std::array<std::pair<T, const char*>, 4> kTable{{{T::kUnknown, "unknown"},
+                                                                    {T::kClosed, "closed"},
+                                                                    {T::kFree, "free"},
+                                                                    {T::kFurniture, "furniture"}}};
 };
 }  // namespace strux

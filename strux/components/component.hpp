@@ -34,6 +34,8 @@ enum class RejectReason {
                           ///< front, a partition): walls reach the ceiling (completion.hpp).
   kWallFreeTopSeen,       ///< A "wall" whose top is out of view, on a surface seen with a free
                           ///< top in earlier frames (free_top_memory.hpp).
+  kWallFurnitureTop,      ///< A "wall" whose top edge is in view at furniture height under a
+                          ///< counter or desk top (completion.hpp, FurnitureTopTest).
 };
 
 /// A geometric plane with a label, before structural validation.
@@ -76,7 +78,7 @@ namespace strux {
 template <>
 struct EnumNames<components::RejectReason> {
   using R = components::RejectReason;
-  static constexpr std::array<std::pair<R, const char*>, 12> kTable{
+  static constexpr std::array<std::pair<R, const char*>, 13> kTable{
       {{R::kNoSemanticMatch, "no_semantic_match"},
        {R::kNotBuildingClass, "not_building_class"},
        {R::kOblique, "oblique"},
@@ -88,6 +90,7 @@ struct EnumNames<components::RejectReason> {
        {R::kWallNotPerpendicular, "wall_not_perpendicular"},
        {R::kTooSmall, "too_small"},
        {R::kWallFreeTop, "wall_free_top"},
-       {R::kWallFreeTopSeen, "wall_free_top_seen"}}};
+       {R::kWallFreeTopSeen, "wall_free_top_seen"},
+       {R::kWallFurnitureTop, "wall_furniture_top"}}};
 };
 }  // namespace strux

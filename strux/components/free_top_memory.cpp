@@ -111,7 +111,7 @@ FreeTopMemoryResult FreeTopMemory::Update(const std::vector<WallView>& views,
       s.along_min = std::min(a, b);
       s.along_max = std::max(a, b);
       s.views = 1;
-      s.free_views = v.top == TopEdge::kFree;
+      s.free_views = v.top == TopEdge::kFree || v.top == TopEdge::kFurniture;
       s.closed_views = v.top == TopEdge::kClosed;
       s.last_seen = tick_;
       if (surfaces_.size() >= static_cast<size_t>(config_.max_surfaces)) {
@@ -138,7 +138,7 @@ FreeTopMemoryResult FreeTopMemory::Update(const std::vector<WallView>& views,
     s.along_min = std::min({s.along_min, a, b});
     s.along_max = std::max({s.along_max, a, b});
     ++s.views;
-    s.free_views += v.top == TopEdge::kFree;
+    s.free_views += v.top == TopEdge::kFree || v.top == TopEdge::kFurniture;
     s.closed_views += v.top == TopEdge::kClosed;
     s.last_seen = tick_;
   }

@@ -15,7 +15,14 @@
 namespace strux::components {
 
 /// Where the up direction of a frame came from.
-enum class UpSource { kGiven, kFloor, kWalls, kPrior };
+enum class UpSource {
+  kGiven,    ///< Known gravity (the dataset's, through the pose, or --gravity).
+  kWorld,    ///< The sequence's world-frame estimate (GravityTracker), through the pose.
+  kFloor,    ///< This frame's horizontal planes (floor, desk, ceiling).
+  kWalls,    ///< This frame's walls.
+  kCarried,  ///< Carried from earlier frames (GravityTracker; this frame had no clear evidence).
+  kPrior,    ///< Camera -y: nothing better.
+};
 
 /// Up (= -gravity) in the camera frame.
 struct UpEstimate {
@@ -49,7 +56,11 @@ namespace strux {
 template <>
 struct EnumNames<components::UpSource> {
   using U = components::UpSource;
-  static constexpr std::array<std::pair<U, const char*>, 4> kTable{
-      {{U::kGiven, "given"}, {U::kFloor, "floor"}, {U::kWalls, "walls"}, {U::kPrior, "prior"}}};
+  static constexpr std::array<std::pair<U, const char*>, 6> kTable{{{U::kGiven, "given"},
+                                                                    {U::kWorld, "world"},
+                                                                    {U::kFloor, "floor"},
+                                                                    {U::kWalls, "walls"},
+                                                                    {U::kCarried, "carried"},
+                                                                    {U::kPrior, "prior"}}};
 };
 }  // namespace strux

@@ -261,7 +261,7 @@ GravityEstimate GravityTracker::Update(const std::vector<DetectedPlane>& planes,
   if (T_world_camera) {
     const Eigen::Matrix3d R = T_world_camera->linear();
     Accumulate(ns, R);
-    EstimateWorld();
+    EstimateWorld(R);
     if (up_world_) {
       const Eigen::Vector3d up_cam = (R.transpose() * *up_world_).normalized();
       carried_cam_ = up_cam;  // carried on if later frames have no pose
@@ -320,12 +320,21 @@ void GravityTracker::Accumulate(const std::vector<WeightedNormal>& normals_cam,
   }
 }
 
-void GravityTracker::EstimateWorld() {
+void GravityTracker::EstimateWorld(const Eigen::Matrix3d& R_world_camera) {
   if (posed_frames_ < config_.min_posed_frames) return;
-  // The mean camera up must point clearly one way to tell up from down and to pick the axis.
-  const double prior_len = camera_up_sum_world_.norm();
-  if (!(prior_len >= 0.3 * posed_frames_)) return;
-  const Eigen::Vector3d prior = camera_up_sum_world_ / prior_len;
+  // The first axis is picked near the carried up when there is one (found in views where it was
+  // unambiguous and moved exactly by the poses since), else (and when the established axis stops
+  // being plausible) near the mean camera up, which must point clearly one way.
+  Eigen::Vector3d prior = -Eigen::Vector3d::UnitZ();
+  double prior_max_deg = config_.prior_max_deg;
+  if (carried_cam_ && !up_world_) {
+    prior = (R_world_camera * *carried_cam_).normalized();
+    prior_max_deg = config_.max_gate_deg;
+  } else {
+    const double prior_len = camera_up_sum_world_.norm();
+    if (!(prior_len >= 0.3 * posed_frames_)) return;
+    prior = camera_up_sum_world_ / prior_len;
+  }
   std::vector<WeightedNormal> ns;
   for (const Cluster& c : clusters_) ns.push_back({c.sum.normalized(), c.weight});
   const std::vector<Fit> fits = Hypotheses(ns, prior, config_);
@@ -339,7 +348,7 @@ void GravityTracker::EstimateWorld() {
       return;
     }
   }
-  const auto f = Unambiguous(fits, prior, config_.prior_max_deg, config_);
+  const auto f = Unambiguous(fits, prior, prior_max_deg, config_);
   if (f && f->support() >= config_.min_support_m2) up_world_ = f->up;
 }
 
@@ -368,8 +377,18 @@ GravityEstimate GravityTracker::TrackCamera(const std::vector<WeightedNormal>& n
 GravityEstimate GravityTracker::Confirm(const std::vector<WeightedNormal>& normals_cam,
                                         bool from_scratch) {
   const Eigen::Vector3d prior = -Eigen::Vector3d::UnitY();
-  const auto f = Unambiguous(Hypotheses(normals_cam, prior, config_), prior,
-                             config_.init_max_tilt_deg, config_);
+  std::optional<Fit> f;
+  // Starting: the pending up is followed like a carried one (the same hypothesis within
+  // max_step_deg; poses move it exactly), so the camera may tilt beyond init_max_tilt_deg while
+  // it is confirmed.
+  if (from_scratch && pending_cam_) {
+    f = BestNear(Hypotheses(normals_cam, *pending_cam_, config_), *pending_cam_,
+                 config_.max_step_deg);
+  }
+  if (!f) {
+    f = Unambiguous(Hypotheses(normals_cam, prior, config_), prior, config_.init_max_tilt_deg,
+                    config_);
+  }
   const GravityEstimate keep = from_scratch
                                    ? GravityEstimate{prior, GravitySource::kPrior}
                                    : GravityEstimate{*carried_cam_, GravitySource::kCarried};

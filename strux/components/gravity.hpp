@@ -14,13 +14,18 @@
 /// iteration below and scored by the weight it explains as a rectangular room (horizontal
 /// normals, and vertical normals parallel or perpendicular to the heaviest vertical one). In such
 /// a room every room axis gets the same score, so among the candidates with at least
-/// plausible_ratio of the best score the one nearest the mean camera up of the sequence (camera
-/// -y in the world, averaged over all posed frames: the roll and pitch of single frames average
-/// out) is taken, and only if it is nearer than every other plausible axis by init_margin_deg.
-/// The world estimate exists once min_support_m2 of weight agrees with it over min_posed_frames
-/// frames; then it is only refined (another axis is taken only when the current one stops being
-/// plausible), so one frame cannot flip it, and a frame's tilted planes either fall outside the
-/// tolerance or weigh at most max_plane_weight_m2 against the whole sequence.
+/// plausible_ratio of the best score the one nearest a prior is taken, and only if it is nearer
+/// than every other plausible axis by init_margin_deg. The first prior is the carried up (below)
+/// in the world, when there is one (it was found in views where it was unambiguous and the poses
+/// have moved it exactly since; it must be within max_gate_deg): a hand-held walk can stay tilted
+/// by 50-70 deg for seconds, and then the mean camera up is nearer a wall's axis than up. Without
+/// it (and to replace an axis that stopped being plausible), the mean camera up of the sequence
+/// (camera -y in the world, averaged over all posed frames: over a long sequence the roll and pitch
+/// of single frames average out). The world estimate exists once min_support_m2 of weight agrees
+/// with it over min_posed_frames frames; then it is only refined (another axis is taken only when
+/// the current one stops being plausible), so one frame cannot flip it, and a frame's tilted planes
+/// either fall outside the tolerance or weigh at most max_plane_weight_m2 against the whole
+/// sequence.
 ///
 /// Robust refinement (both modes): from a seed u, normals within plane_tol_deg of +-u are
 /// horizontal (floors, desks: normal along up; ceilings: against it) and normals within
@@ -39,9 +44,13 @@
 /// carried up and the same unambiguous new estimate repeats over confirm_frames frames. Without
 /// a carried up, a frame's estimate is unambiguous only when it is within init_max_tilt_deg of
 /// camera -y and nearer to it by init_margin_deg than any other plausible axis (the camera -y
-/// prior is trusted only where it cannot confuse up with a wall normal); ambiguous views (a
+/// prior is trusted only where it cannot confuse up with a wall normal). The first such
+/// estimate is then followed like a carried up (the same clear hypothesis within max_step_deg,
+/// moved by the poses when there are any) and becomes the carried up after confirm_frames
+/// frames, so the camera may tilt beyond init_max_tilt_deg meanwhile. Ambiguous views (a
 /// strongly tilted camera seeing a desk or a corner) give camera -y with source kPrior, which
-/// the caller should treat as "up unknown". Frames are otherwise trusted as seen: the carried
+/// the caller should treat as "up unknown" (the pipeline estimates it from that frame alone,
+/// EstimateUp). Frames are otherwise trusted as seen: the carried
 /// up lags the camera by the rotation since the last frame with evidence.
 ///
 /// Single-threaded; Update must be called in frame order. Core only (Eigen and std).
@@ -80,8 +89,9 @@ struct GravityConfig {
   double init_margin_deg = 20.0;    ///< ... and nearer to it by this than any other plausible
                                     ///< axis, degrees (also for the world estimate and the
                                     ///< mean camera up).
-  int confirm_frames = 3;           ///< Consecutive frames with the same unambiguous up that
-                                    ///< start (or replace, beyond the bound) the carried up.
+  int confirm_frames = 3;           ///< Consecutive frames with the same up that start (the
+                                    ///< first unambiguous) or replace beyond the bound (each
+                                    ///< unambiguous) the carried up.
   int max_carry_frames = 90;        ///< Unposed frames without evidence after which the carried
                                     ///< up is dropped.
   double cluster_angle_deg = 5.0;   ///< Posed: world normals within this share a cluster, deg.
@@ -92,7 +102,8 @@ struct GravityConfig {
   double plausible_ratio = 0.8;     ///< Candidate axes explaining at least this share of the
                                     ///< best candidate's weight compete on the prior.
   double prior_max_deg = 60.0;      ///< Posed: the world up is within this of the mean camera
-                                    ///< up (camera -y in the world), degrees.
+                                    ///< up (camera -y in the world), degrees (of the carried
+                                    ///< up when there is one: max_gate_deg).
 
   /// Throws std::invalid_argument naming the first bad field.
   void Validate() const {
@@ -147,7 +158,7 @@ struct GravityConfig {
   }
 };
 
-/// Where a frame's up came from (mirrors UpSource, which has no sequence sources).
+/// Where a frame's up came from (the pipeline maps it onto UpSource; kPrior: EstimateUp).
 enum class GravitySource {
   kWorld,    ///< The sequence's world-frame estimate through the pose (posed frames).
   kFloor,    ///< This frame's horizontal planes (floor, desk, ceiling), with its walls if any.
@@ -193,7 +204,7 @@ class GravityTracker {
     double weight = 0.0;                            ///< Sum of weights, m^2.
   };
   void Accumulate(const std::vector<WeightedNormal>& normals_cam, const Eigen::Matrix3d& R);
-  void EstimateWorld();
+  void EstimateWorld(const Eigen::Matrix3d& R_world_camera);
   bool Propagate(const std::optional<Eigen::Isometry3d>& T_world_camera);
   GravityEstimate TrackCamera(const std::vector<WeightedNormal>& normals_cam, bool moved);
   GravityEstimate Confirm(const std::vector<WeightedNormal>& normals_cam, bool from_scratch);

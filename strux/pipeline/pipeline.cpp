@@ -22,6 +22,7 @@ Pipeline::Pipeline(const PipelineConfig& config, semantics::ClassMap class_map,
       validator_(config.validation, config.sensor),
       floor_tracker_(config.floor_tracker),
       free_top_memory_(config.free_top_memory),
+      gravity_tracker_(config.gravity),
       gravity_world_(std::move(gravity_world)),
       gravity_for_unposed_(gravity_for_unposed) {
   config_.Validate();
@@ -49,6 +50,33 @@ SemanticResult Pipeline::ExtractSemantics(const RgbdFrame& frame,
   return s;
 }
 
+std::optional<components::UpEstimate> Pipeline::SequenceUp(
+    const RgbdFrame& frame, const std::vector<DetectedPlane>& planes) {
+  using components::UpSource;
+  // Known gravity: from the world frame through the pose, or as given for unposed frames.
+  if (gravity_world_ && frame.T_world_camera) {
+    return components::UpEstimate{-(frame.T_world_camera->linear().transpose() * *gravity_world_),
+                                  UpSource::kGiven};
+  }
+  if (gravity_world_ && gravity_for_unposed_)
+    return components::UpEstimate{-*gravity_world_, UpSource::kGiven};
+  // Otherwise the sequence's estimate: the world up through the pose, or the carried one.
+  const components::GravityEstimate g = gravity_tracker_.Update(planes, frame.T_world_camera);
+  switch (g.source) {
+    case components::GravitySource::kWorld:
+      return components::UpEstimate{g.up_cam, UpSource::kWorld};
+    case components::GravitySource::kFloor:
+      return components::UpEstimate{g.up_cam, UpSource::kFloor};
+    case components::GravitySource::kWalls:
+      return components::UpEstimate{g.up_cam, UpSource::kWalls};
+    case components::GravitySource::kCarried:
+      return components::UpEstimate{g.up_cam, UpSource::kCarried};
+    case components::GravitySource::kPrior:
+      break;
+  }
+  return std::nullopt;  // no evidence yet: the caller estimates up from this frame alone
+}
+
 FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
                               SemanticResult semantic) {
   FrameResult r;
@@ -64,15 +92,8 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
   r.timings.segment_ms = semantic.segment_ms;
   r.timings.semantic_ms = semantic.semantic_ms;
 
-  // Known gravity: from the world frame through the pose, or as given for unposed frames.
-  std::optional<Eigen::Vector3d> up_given;
-  if (gravity_world_ && frame.T_world_camera) {
-    up_given = Eigen::Vector3d(-(frame.T_world_camera->linear().transpose() * *gravity_world_));
-  } else if (gravity_world_ && gravity_for_unposed_) {
-    up_given = Eigen::Vector3d(-*gravity_world_);
-  }
-
-  // Stage 3: fusion (validated, labelled planes), or labels from geometry alone (`none`).
+  // Known gravity, else the gravity tracker's (SequenceUp); per frame (EstimateUp) where neither
+  // has it. Stage 3: fusion (validated, labelled planes), or labels from geometry (`none`).
   auto t0 = Clock::now();
   std::vector<components::Candidate> candidates;
   std::vector<components::RejectedPlane> rejected;
@@ -83,12 +104,13 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
     rejected = std::move(fused.rejected);
     r.timings.fusion_ms = MsSince(t0);
     t0 = Clock::now();
-    up = up_given ? components::UpEstimate{*up_given, components::UpSource::kGiven}
-                  : components::EstimateUp(r.planes, candidates,
-                                           config_.validation.gravity_prior_tol_deg);
+    const auto known = SequenceUp(frame, r.planes);
+    up = known ? *known
+               : components::EstimateUp(r.planes, candidates,
+                                        config_.validation.gravity_prior_tol_deg);
   } else {
-    if (up_given) {
-      up = {*up_given, components::UpSource::kGiven};
+    if (const auto known = SequenceUp(frame, r.planes)) {
+      up = *known;
     } else {
       // Gravity from geometry: label against the camera-y prior first, then estimate up.
       const auto rough = components::LabelFromGeometry(r.planes, -Eigen::Vector3d::UnitY(),
@@ -112,6 +134,7 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
   ctx.up_cam = up.up_cam;
   ctx.T_world_camera = frame.T_world_camera;
   if (frame.T_world_camera && gravity_world_) ctx.up_world = -*gravity_world_;
+  if (up.source == components::UpSource::kWorld) ctx.up_world = gravity_tracker_.up_world();
   ctx.floor_reference_m = floor_tracker_.Reference();
   auto validated = validator_.Validate(r.planes, candidates, ctx);
   if (frame.T_world_camera) floor_tracker_.Update(validated.floor_observations);
@@ -129,7 +152,8 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
     tracked_floor_cam =
         floor_tracker_.ReferencePlane()->Transformed(frame.T_world_camera->inverse());
     components::AbsorbTrackedFloorPieces(r.planes, *tracked_floor_cam, config_.sensor,
-                                         config_.completion, &r.components, &r.rejected);
+                                         config_.completion, frame.T_world_camera, &r.components,
+                                         &r.rejected);
   }
   // Stage 4b: completion of the components with the labelled pixels on their planes (only with
   // a segmentation: the `none` ablation has no labels to trust), then the free-top test.
@@ -146,6 +170,21 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
                                          frame.camera, r.inlier_stride_px, sensor,
                                          config_.completion, &completed);
     }
+    // Walls whose top edge is in view at furniture height under a counter or desk top.
+    std::optional<double> floor_height_cam;
+    if (r.floor_height_m) {
+      const double camera_h =
+          frame.T_world_camera
+              ? (ctx.up_world ? *ctx.up_world
+                              : Eigen::Vector3d(frame.T_world_camera->linear() * r.up_cam))
+                    .normalized()
+                    .dot(frame.T_world_camera->translation())
+              : 0.0;
+      floor_height_cam = *r.floor_height_m - camera_h;
+    }
+    components::FurnitureTopTest(r.planes, r.components, frame.depth, frame.camera,
+                                 r.inlier_stride_px, r.up_cam, floor_height_cam, config_.completion,
+                                 &completed);
     // Stage 4c: with a pose, walls whose top is out of view inherit the free-top verdicts of
     // earlier views of their world surface.
     const std::vector<uint8_t> seen_free =

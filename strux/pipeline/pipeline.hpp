@@ -14,6 +14,8 @@
 #include "strux/components/component.hpp"
 #include "strux/components/free_top_memory.hpp"
 #include "strux/components/fusion.hpp"
+#include "strux/components/geometry_labels.hpp"
+#include "strux/components/gravity.hpp"
 #include "strux/components/structural_validation.hpp"
 #include "strux/detection/plane_detector.hpp"
 #include "strux/geometry/frame.hpp"
@@ -35,6 +37,7 @@ struct PipelineConfig {
   components::FloorTrackerConfig floor_tracker;     ///< Stage 4: the sequence's floor height.
   components::CompletionConfig completion;          ///< Stage 4b: completion + free-top test.
   components::FreeTopMemoryConfig free_top_memory;  ///< Stage 4c: free-top verdicts over time.
+  components::GravityConfig gravity;                ///< Up over the sequence when not given.
   KeyframeConfig keyframes;                         ///< Which frames the runtime processes.
 
   /// Validates every section; throws std::invalid_argument naming the bad field.
@@ -47,6 +50,7 @@ struct PipelineConfig {
     floor_tracker.Validate();
     completion.Validate();
     free_top_memory.Validate();
+    gravity.Validate();
     keyframes.Validate();
   }
   template <class Self, class V>
@@ -59,6 +63,7 @@ struct PipelineConfig {
     v("floor_tracker", self.floor_tracker);
     v("completion", self.completion);
     v("free_top_memory", self.free_top_memory);
+    v("gravity", self.gravity);
     v("keyframes", self.keyframes);
   }
 };
@@ -114,10 +119,11 @@ struct FrameResult {
 class Pipeline {
  public:
   /// Validates `config` and `class_map` (std::invalid_argument). `gravity_world` is the unit
-  /// gravity direction in the world frame of the poses; std::nullopt estimates gravity per frame
-  /// from the planes. For frames without a pose it is taken as given in the camera frame when
-  /// `gravity_for_unposed` (a user's --gravity for an unposed camera), and not used otherwise (a
-  /// dataset's world gravity says nothing about a frame outside its ground truth).
+  /// gravity direction in the world frame of the poses; std::nullopt estimates gravity over the
+  /// sequence from the planes (components::GravityTracker; per frame, EstimateUp, where the
+  /// tracker has no evidence yet). For frames without a pose it is taken as given in the camera
+  /// frame when `gravity_for_unposed` (a user's --gravity for an unposed camera), and estimated
+  /// otherwise (a dataset's world gravity says nothing about a frame outside its ground truth).
   Pipeline(const PipelineConfig& config, semantics::ClassMap class_map,
            std::optional<Eigen::Vector3d> gravity_world = std::nullopt,
            bool gravity_for_unposed = true);
@@ -131,10 +137,11 @@ class Pipeline {
   FrameResult Combine(const RgbdFrame& frame, GeometricResult geometric, SemanticResult semantic);
   /// The whole pipeline on one frame, on this thread: ExtractSemantics, DetectGeometry, Combine.
   FrameResult ProcessFrame(const RgbdFrame& frame, const semantics::LabelMap& labels);
-  /// Forgets the sequence state (floor tracker, free-top memory).
+  /// Forgets the sequence state (floor tracker, free-top memory, gravity tracker).
   void Reset() {
     floor_tracker_.Reset();
     free_top_memory_.Reset();
+    gravity_tracker_.Reset();
   }
 
   const PipelineConfig& config() const { return config_; }
@@ -148,12 +155,19 @@ class Pipeline {
                                         const components::CompletionResult& completed,
                                         const Eigen::Vector3d& up_world);
 
+  /// Up of a frame from known gravity (kGiven) or from the gravity tracker (kWorld, kFloor,
+  /// kWalls, kCarried); std::nullopt when neither has it (the caller estimates it per frame).
+  /// Updates the tracker when gravity is not known. Call once per frame, in frame order.
+  std::optional<components::UpEstimate> SequenceUp(const RgbdFrame& frame,
+                                                   const std::vector<DetectedPlane>& planes);
+
   PipelineConfig config_;
   detection::PlaneDetector detector_;
   semantics::SemanticPlaneExtractor semantic_;
   components::StructuralValidator validator_;
   components::FloorTracker floor_tracker_;
   components::FreeTopMemory free_top_memory_;
+  components::GravityTracker gravity_tracker_;
   std::optional<Eigen::Vector3d> gravity_world_;
   bool gravity_for_unposed_ = true;
 };

@@ -176,6 +176,42 @@ ValidationContext UprightContext() {
   return ctx;
 }
 
+/// With accept_fragments the same fragment is validated as well, and the coplanar merge after
+/// validation makes the two pieces one wall component.
+TEST(Fuse, AcceptedFragmentJoinsItsWallInValidation) {
+  const int W = 100, H = 100;
+  const Plane wall_cam{Eigen::Vector3d(0, 0, -1), 3.0};
+  semantics::SemanticPlanesResult sem;
+  sem.has_segmentation = true;
+  sem.class_image = Image<uint8_t>(W, H, 1, static_cast<uint8_t>(SemanticClass::kWall));
+  semantics::SemanticPlane sp;
+  sp.label = SemanticClass::kWall;
+  sp.plane_cam = wall_cam;
+  sem.planes.push_back(sp);
+  DetectedPlane big, fragment;
+  big.plane_cam = fragment.plane_cam = wall_cam;
+  big.centroid_cam = Eigen::Vector3d(0.0, 0.0, 3.0);
+  fragment.centroid_cam = Eigen::Vector3d(1.0, 0.5, 3.0);
+  for (int i = 0; i < 90 * W; ++i) big.inlier_pixels.push_back(i);
+  for (int i = 95 * W; i < 95 * W + 20; ++i) fragment.inlier_pixels.push_back(i);
+  for (int i = 0; i < 30; ++i) {
+    big.stats.Add(Eigen::Vector3d(0.05 * i, 0.03 * (i % 5), 3.0));
+    fragment.stats.Add(Eigen::Vector3d(1.0 + 0.01 * i, 0.5 + 0.01 * (i % 3), 3.0));
+  }
+  FusionConfig fc;
+  fc.accept_fragments = true;
+  const std::vector<DetectedPlane> planes{fragment, big};
+  const FusionResult fused = Fuse(planes, sem, W, H, fc);
+  ASSERT_EQ(fused.validated.size(), 2u);
+  EXPECT_TRUE(fused.rejected.empty());
+  const StructuralValidator v(ValidationConfig{});
+  const auto res = v.Validate(planes, fused.validated, UprightContext());
+  ASSERT_EQ(res.components.size(), 1u);
+  EXPECT_EQ(res.components[0].plane_index, 1);  // the larger piece
+  EXPECT_EQ(res.components[0].plane_indices, (std::vector<int>{0, 1}));
+  EXPECT_EQ(res.components[0].inliers, 90 * W + 20);
+}
+
 TEST(StructuralValidator, RejectsTiltedFloorKeepsLevelFloorAndWall) {
   const std::vector<DetectedPlane> planes = {MakePlane(Tilted(0), 1.5), MakePlane(Tilted(20), 1.4),
                                              MakePlane({0, 0, -1}, 3.0)};
@@ -731,7 +767,7 @@ TEST(CompleteFloorFromTrack, PiecesAndPixelsOfTheTrackedFloorRecoverIt) {
       {piece_index, piece.plane_cam, SemanticClass::kFloor, RejectReason::kFloorNotHorizontal}};
   const CompletionConfig cfg;
   const SensorConfig sensor;
-  AbsorbTrackedFloorPieces(k.planes, truth, sensor, cfg, &comps, &rejected);
+  AbsorbTrackedFloorPieces(k.planes, truth, sensor, cfg, pose, &comps, &rejected);
   ASSERT_EQ(comps.size(), 1u);
   EXPECT_TRUE(rejected.empty());
   EXPECT_EQ(comps[0].plane_indices, (std::vector<int>{floor, piece_index}));
@@ -754,13 +790,26 @@ TEST(CompleteFloorFromTrack, PiecesAndPixelsOfTheTrackedFloorRecoverIt) {
   EXPECT_NEAR(finished.kept[0].plane_cam.d, truth.d, 0.01);
   ASSERT_TRUE(finished.kept[0].plane_world.has_value());
   EXPECT_GT(finished.kept[0].plane_world->normal.z(), 0.999);
+  // Without a floor component, the largest dropped piece of the tracked floor becomes it.
+  std::vector<Component> none;
+  std::vector<RejectedPlane> dropped{
+      {piece_index, piece.plane_cam, SemanticClass::kFloor, RejectReason::kFloorNotHorizontal},
+      {k.wall, k.planes[static_cast<size_t>(k.wall)].plane_cam, SemanticClass::kWall,
+       RejectReason::kWallFreeTop}};
+  AbsorbTrackedFloorPieces(k.planes, truth, sensor, cfg, pose, &none, &dropped);
+  ASSERT_EQ(none.size(), 1u);
+  EXPECT_EQ(none[0].label, SemanticClass::kFloor);
+  EXPECT_EQ(none[0].plane_index, piece_index);
+  ASSERT_TRUE(none[0].plane_world.has_value());
+  ASSERT_EQ(dropped.size(), 1u);  // the wall stays rejected
+  EXPECT_EQ(dropped[0].plane_index, k.wall);
   // Off: nothing is absorbed or added.
   CompletionConfig off = cfg;
   off.complete_floor_from_track = false;
   std::vector<Component> comps2{c};
   std::vector<RejectedPlane> rejected2 = {
       {piece_index, piece.plane_cam, SemanticClass::kFloor, RejectReason::kFloorNotHorizontal}};
-  AbsorbTrackedFloorPieces(k.planes, truth, sensor, off, &comps2, &rejected2);
+  AbsorbTrackedFloorPieces(k.planes, truth, sensor, off, pose, &comps2, &rejected2);
   EXPECT_EQ(rejected2.size(), 1u);
   EXPECT_EQ(comps2[0].plane_indices.size(), 1u);
 }
@@ -829,6 +878,53 @@ TEST(MergeCoplanarComponents, OneComponentPerPlane) {
                        opt, noise));
   EXPECT_FALSE(Coplanar(Plane{{0, 0, -1}, 1.0}, {0, 0, 1.0}, Plane{{0, 0, -1}, 1.04}, {1, 0, 1.04},
                         opt, noise));
+}
+
+}  // namespace
+}  // namespace strux::components
+
+namespace strux::components {
+namespace {
+
+/// The kitchen's cupboard front (top edge in view at 0.9 m, under the cupboard's top) is
+/// furniture; the wall behind it, whose top is at the ceiling, is not. Without a floor height,
+/// or with a furniture height below the cupboard's, nothing is decided.
+TEST(FurnitureTopTest, CupboardFrontUnderItsTopIsFurnitureTheWallIsNot) {
+  KitchenParts k = RenderKitchenParts(testing::KitchenPose());
+  ASSERT_GE(k.wall, 0);
+  ASSERT_GE(k.front, 0);
+  const std::vector<Component> comps = {WallComponent(k.planes, k.wall),
+                                        WallComponent(k.planes, k.front)};
+  const Eigen::Isometry3d pose = testing::KitchenPose();
+  const Eigen::Vector3d up_cam = pose.linear().transpose() * Eigen::Vector3d::UnitZ();
+  const double floor_cam = -pose.translation().z();  // floor at z = 0, camera at 1.5 m
+  const CompletionConfig cfg;
+  auto run = [&](std::optional<double> floor, const CompletionConfig& c) {
+    CompletionResult r;
+    r.pixels.resize(2);
+    r.stats.resize(2);
+    r.top_edge.assign(2, TopEdge::kClosed);  // as the free-top test says for an overhang
+    FurnitureTopTest(k.planes, comps, k.lf.frame.depth, k.lf.frame.camera, 1, up_cam, floor, c, &r);
+    return r.top_edge;
+  };
+  const auto verdict = run(floor_cam, cfg);
+  EXPECT_EQ(verdict[0], TopEdge::kClosed);     // the wall
+  EXPECT_EQ(verdict[1], TopEdge::kFurniture);  // the cupboard front
+  EXPECT_EQ(run(std::nullopt, cfg)[1], TopEdge::kClosed);
+  CompletionConfig low = cfg;
+  low.furniture_max_top_m = 0.8;  // the cupboard top (0.9 m) is above furniture height now
+  EXPECT_EQ(run(floor_cam, low)[1], TopEdge::kClosed);
+  // ApplyCompletion rejects it with its reason.
+  CompletionResult r;
+  r.pixels.resize(2);
+  r.stats.resize(2);
+  r.top_edge = verdict;
+  const auto f = ApplyCompletion(k.planes, comps, r, {0, 0}, k.lf.frame.depth, k.lf.frame.camera,
+                                 std::nullopt, SensorConfig{}, cfg);
+  ASSERT_EQ(f.kept.size(), 1u);
+  EXPECT_EQ(f.kept[0].plane_index, k.wall);
+  ASSERT_EQ(f.rejected.size(), 1u);
+  EXPECT_EQ(f.rejected[0].reason, RejectReason::kWallFurnitureTop);
 }
 
 }  // namespace

@@ -289,6 +289,52 @@ TEST(GravityTracker, RepeatedEvidenceReplacesCarriedUpAfterATurnBeyondTheBound) 
   EXPECT_LT(AngleDeg(est.up_cam, up_true), kFrameTolDeg);
 }
 
+/// Floor, the facing wall and a side wall seen from `R` (room frame).
+std::vector<DetectedPlane> RoomView(const Eigen::Matrix3d& R, Rng& rng) {
+  return {MakePlane(kUp, 3.0, R, rng), MakePlane(-Eigen::Vector3d::UnitX(), 4.0, R, rng),
+          MakePlane(Eigen::Vector3d::UnitY(), 3.0, R, rng)};
+}
+
+TEST(GravityTracker, UnposedStartIsConfirmedWhileTheCameraTiltsBeyondTheInitLimit) {
+  Rng rng(19);
+  GravityTracker g;
+  for (int k = 0; k < 12; ++k) {
+    // Unambiguous only in the first frame (tilt 30 deg), then 6 deg more per frame.
+    const Eigen::Matrix3d R = CameraRotation(0, 30 + 4.0 * k, 4.5 * k);
+    const GravityEstimate est = g.Update(RoomView(R, rng), std::nullopt);
+    EXPECT_NE(est.source, GravitySource::kPrior) << "frame " << k;
+    EXPECT_LT(AngleDeg(est.up_cam, R.transpose() * kUp), kFrameTolDeg) << "frame " << k;
+  }
+  ASSERT_TRUE(g.carried_up_cam().has_value());
+  // The same tilted view without the start is ambiguous.
+  GravityTracker cold;
+  EXPECT_EQ(cold.Update(RoomView(CameraRotation(0, 74, 49.5), rng), std::nullopt).source,
+            GravitySource::kPrior);
+}
+
+TEST(GravityTracker, PosedWorldAxisFollowsTheCarriedUpWhenTheWalkStaysTilted) {
+  // Three level-ish frames, then the camera stays pitched 60 deg down at the wall in front: the
+  // mean camera up ends up ~55 deg from up but ~35 deg from that wall's axis. The world estimate
+  // is formed late (as when the first views are ambiguous or small), after 30 frames.
+  Rng rng(23);
+  GravityConfig cfg;
+  cfg.min_posed_frames = 30;
+  GravityTracker g(cfg);
+  const Eigen::Matrix3d W = WorldFromRoom();
+  Eigen::Vector3d camera_up_sum = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 40; ++k) {
+    const double pitch = k < 3 ? 20.0 : std::min(60.0, 20.0 + 10.0 * (k - 2));
+    const Eigen::Matrix3d R = CameraRotation(2.0 * std::sin(0.3 * k), pitch, 3.0 * std::sin(k));
+    camera_up_sum += R * -Eigen::Vector3d::UnitY();
+    const GravityEstimate est = g.Update(RoomView(R, rng), Pose(W * R));
+    EXPECT_LT(AngleDeg(est.up_cam, R.transpose() * kUp), kFrameTolDeg) << "frame " << k;
+  }
+  EXPECT_GT(AngleDeg(camera_up_sum, kUp), 50.0);
+  EXPECT_LT(AngleDeg(camera_up_sum, Eigen::Vector3d::UnitX()), 40.0);
+  ASSERT_TRUE(g.up_world().has_value());
+  EXPECT_LT(AngleDeg(*g.up_world(), W * kUp), 1.0);
+}
+
 TEST(GravityTracker, ResetForgets) {
   Rng rng(17);
   GravityTracker g;

@@ -167,8 +167,7 @@ TEST(Pipeline, FreeTopMemoryRejectsCupboardFrontWhoseTopLeftTheView) {
 }
 
 /// Without segmentation (the `none` ablation) the table top is still no floor (it is a step
-/// above the floor, and 0.75 m below a camera at 1.5 m: under its height prior), but vertical
-/// furniture fronts pass as walls.
+/// above the floor, and 0.75 m below a camera at 1.5 m: under its height prior).
 TEST(Pipeline, GeometryOnlyRejectsTableTop) {
   const auto seq = KitchenSequence(1);
   Pipeline p(PipelineConfig{}, ClassMap::Preset("nyu40"));
@@ -191,6 +190,33 @@ TEST(Pipeline, GeometryOnlyRejectsTableTop) {
                       rj.reason == components::RejectReason::kFloorNotBelowCamera;
   EXPECT_EQ(floors, 1);
   EXPECT_TRUE(table_rejected);
+}
+
+/// The kitchen with `--segmenter none`: the cupboard front (a counter-like top at 0.9 m on it,
+/// in front of the wall) is rejected with a reason, and the wall behind it is kept.
+TEST(Pipeline, GeometryOnlyRejectsTheCupboardFrontKeepsTheWall) {
+  const auto seq = KitchenSequence(1);
+  Pipeline p(PipelineConfig{}, ClassMap::Preset("nyu40"));
+  const FrameResult r = p.ProcessFrame(seq[0].frame, semantics::LabelMap{});
+  const auto scene = testing::KitchenScene();
+  auto label_of = [&](int plane) {
+    return scene.rects[static_cast<size_t>(testing::RectOf(seq[0], r.planes[plane]))].label;
+  };
+  bool wall_kept = false;
+  for (const auto& c : r.components) {
+    if (c.label != SemanticClass::kWall) continue;
+    for (const int pi : c.plane_indices) EXPECT_NE(label_of(pi), testing::kNyuCabinet);
+    wall_kept |= label_of(c.plane_index) == testing::kNyuWall;
+  }
+  EXPECT_TRUE(wall_kept);
+  bool front_rejected = false;
+  for (const auto& rj : r.rejected) {
+    if (rj.label != SemanticClass::kWall || label_of(rj.plane_index) != testing::kNyuCabinet)
+      continue;
+    front_rejected |= rj.reason == components::RejectReason::kWallFurnitureTop ||
+                      rj.reason == components::RejectReason::kWallFreeTop;
+  }
+  EXPECT_TRUE(front_rejected);
 }
 
 TEST(Runtime, ThreadedSpinEqualsSynchronousSteps) {
@@ -351,6 +377,108 @@ TEST(PipelineConfig, ValidatesNestedConfigs) {
   EXPECT_THROW(Pipeline(c, ClassMap::Preset("nyu40")), std::invalid_argument);
   EXPECT_THROW(Pipeline(PipelineConfig{}, ClassMap::Preset("nyu40"), Eigen::Vector3d::Zero()),
                std::invalid_argument);
+}
+
+/// Camera-to-world pose in the kitchen (world z up): heading `yaw_deg` about z (0: looking along
+/// +x), pitched down by `pitch_deg`, rolled by `roll_deg` about the optical axis.
+Eigen::Isometry3d TiltedPose(const Eigen::Vector3d& eye, double yaw_deg, double pitch_deg,
+                             double roll_deg) {
+  constexpr double kDeg = M_PI / 180.0;
+  Eigen::Matrix3d level;
+  level.col(0) = -Eigen::Vector3d::UnitY();  // camera x: right
+  level.col(1) = -Eigen::Vector3d::UnitZ();  // camera y: down
+  level.col(2) = Eigen::Vector3d::UnitX();   // camera z: forward
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw_deg * kDeg, Eigen::Vector3d::UnitZ()) * level *
+               Eigen::AngleAxisd(-pitch_deg * kDeg, Eigen::Vector3d::UnitX()) *
+               Eigen::AngleAxisd(roll_deg * kDeg, Eigen::Vector3d::UnitZ());
+  T.translation() = eye;
+  return T;
+}
+
+/// The true poses of a hand-held camera walking up to the kitchen table: three level-ish views of
+/// the floor, the table and the walls, then tilting to roll 45 deg and pitch 60 deg down over the
+/// table top.
+std::vector<Eigen::Isometry3d> TiltedTablePoses() {
+  constexpr int kFrames = 14;
+  std::vector<Eigen::Isometry3d> poses;
+  for (int i = 0; i < kFrames; ++i) {
+    const double t = std::max(0, i - 2) / static_cast<double>(kFrames - 3);
+    const Eigen::Vector3d eye = Eigen::Vector3d(0.8, 1.9, 1.5) + t * Eigen::Vector3d(1.1, 0, 0);
+    poses.push_back(TiltedPose(eye, 5.0, 20.0 + 40.0 * t, 45.0 * t));
+  }
+  return poses;
+}
+
+/// Without gravity the up of a strongly tilted camera comes from the sequence (the gravity
+/// tracker), so the `none` ablation keeps the table top horizontal: it never becomes a wall, and
+/// no wall becomes a floor. Posed (the world estimate) and unposed (the carried up). The last
+/// view alone is the trap: from it, the per-frame estimate makes the table top a wall.
+TEST(Pipeline, TiltedCameraWithoutGravityKeepsTheTableTopHorizontal) {
+  const testing::Scene scene = testing::KitchenScene();
+  const auto poses = TiltedTablePoses();
+  auto is_table = [&](const testing::LabelledFrame& lf, const DetectedPlane& plane) {
+    return scene.rects[static_cast<size_t>(testing::RectOf(lf, plane))].label == testing::kNyuTable;
+  };
+  for (const bool posed : {true, false}) {
+    Pipeline p(PipelineConfig{}, ClassMap::Preset("nyu40"));
+    int table_tops_seen = 0;
+    for (size_t i = 0; i < poses.size(); ++i) {
+      const auto lf = testing::RenderLabelled(scene, Cam(), poses[i], i, 0.0, posed);
+      const FrameResult r = p.ProcessFrame(lf.frame, semantics::LabelMap{});
+      const Eigen::Matrix3d R = poses[i].linear();
+      const Eigen::Vector3d up_true = R.transpose() * Eigen::Vector3d::UnitZ();
+      EXPECT_LT(components::AngleBetweenDeg(r.up_cam, up_true), 3.0) << posed << " frame " << i;
+      EXPECT_NE(r.up_source, components::UpSource::kPrior) << posed << " frame " << i;
+      for (const auto& pl : r.planes)
+        table_tops_seen += is_table(lf, pl) && (R * pl.plane_cam.normal).z() > 0.95 &&
+                           pl.inlier_pixels.size() > 5000;
+      for (const auto& c : r.components) {
+        const double vertical = std::abs((R * c.plane_cam.normal).z());  // 1: horizontal plane
+        if (c.label == SemanticClass::kWall) {
+          EXPECT_LT(vertical, 0.5) << posed << " frame " << i;
+          EXPECT_FALSE(is_table(lf, r.planes[c.plane_index])) << posed << " frame " << i;
+        } else {
+          EXPECT_GT(vertical, 0.9) << posed << " frame " << i;
+        }
+      }
+    }
+    EXPECT_GE(table_tops_seen, 10) << posed;  // the desk is in view, large, all along
+    EXPECT_EQ(
+        p.ProcessFrame(testing::RenderLabelled(scene, Cam(), poses.back(), 99, 0.0, posed).frame,
+                       semantics::LabelMap{})
+            .up_source,
+        posed ? components::UpSource::kWorld : components::UpSource::kFloor);
+    // Reset forgets the sequence's up: the last view alone is ambiguous again.
+    p.Reset();
+    const FrameResult after_reset =
+        p.ProcessFrame(testing::RenderLabelled(scene, Cam(), poses.back(), 0, 0.0, posed).frame,
+                       semantics::LabelMap{});
+    EXPECT_GT(components::AngleBetweenDeg(
+                  after_reset.up_cam, poses.back().linear().transpose() * Eigen::Vector3d::UnitZ()),
+              45.0)
+        << posed;
+  }
+  // The trap: the last view without the sequence (the tracker has no evidence, per-frame up).
+  Pipeline cold(PipelineConfig{}, ClassMap::Preset("nyu40"));
+  const auto last = testing::RenderLabelled(scene, Cam(), poses.back(), 0);
+  EXPECT_GT(
+      components::AngleBetweenDeg(poses.back().linear().transpose() * Eigen::Vector3d::UnitZ(),
+                                  -Eigen::Vector3d::UnitY()),
+      65.0);
+  const FrameResult r = cold.ProcessFrame(last.frame, semantics::LabelMap{});
+  const bool table_as_wall =
+      std::any_of(r.components.begin(), r.components.end(), [&](const components::Component& c) {
+        return c.label == SemanticClass::kWall && is_table(last, r.planes[c.plane_index]);
+      });
+  EXPECT_TRUE(table_as_wall);
+}
+
+TEST(PipelineConfig, ValidatesTheGravitySection) {
+  PipelineConfig c;
+  c.gravity.max_gate_deg = 50.0;  // beyond 45 deg a wall's normal is as near as the desk's
+  EXPECT_THROW(c.Validate(), std::invalid_argument);
+  EXPECT_THROW(Pipeline(c, ClassMap::Preset("nyu40")), std::invalid_argument);
 }
 
 }  // namespace
