@@ -23,6 +23,8 @@ enum class RejectReason {
   kNoSemanticMatch,       ///< Fusion: no semantic plane agrees with it (not validated).
   kNotBuildingClass,      ///< Dangling removal: its label is not wall or floor.
   kOblique,               ///< Geometry-only labelling: neither horizontal nor vertical.
+  kUpUnknown,             ///< Geometry-only labelling: no up known yet and the view is ambiguous
+                          ///< (a tilted camera; gravity.label_when_up_unknown off).
   kFloorNotHorizontal,    ///< A floor whose normal is tilted from up beyond tolerance.
   kFloorNotBelowCamera,   ///< A floor that faces down or is not below the camera.
   kAboveFloor,            ///< Horizontal, but more than a step above the floor (table, bed).
@@ -78,10 +80,11 @@ namespace strux {
 template <>
 struct EnumNames<components::RejectReason> {
   using R = components::RejectReason;
-  static constexpr std::array<std::pair<R, const char*>, 13> kTable{
+  static constexpr std::array<std::pair<R, const char*>, 14> kTable{
       {{R::kNoSemanticMatch, "no_semantic_match"},
        {R::kNotBuildingClass, "not_building_class"},
        {R::kOblique, "oblique"},
+       {R::kUpUnknown, "up_unknown"},
        {R::kFloorNotHorizontal, "floor_not_horizontal"},
        {R::kFloorNotBelowCamera, "floor_not_below_camera"},
        {R::kAboveFloor, "above_floor"},

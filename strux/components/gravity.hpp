@@ -70,6 +70,12 @@ namespace strux::components {
 
 /// Configuration of GravityTracker. Angles in degrees, areas in m^2.
 struct GravityConfig {
+  /// `none` without gravity: when neither the sequence nor a confirmed view gives up
+  /// (GravitySource::kPrior: a cold start, a single frame), label planes from the per-frame
+  /// estimate anyway (true) or label nothing in that frame (false). False removes the remaining
+  /// desks-as-walls of the first frames of tilted walks, but also every label of a single upright
+  /// frame (its view is not confirmed), so it is off by default.
+  bool label_when_up_unknown = true;
   double min_plane_area_m2 = 0.25;        ///< Planes smaller than this (extent major x minor) are
                                           ///< not evidence of up, m^2.
   double max_plane_weight_m2 = 6.0;       ///< A plane's weight is its area capped at this, m^2.
@@ -155,6 +161,7 @@ struct GravityConfig {
     v("min_posed_frames", self.min_posed_frames);
     v("plausible_ratio", self.plausible_ratio);
     v("prior_max_deg", self.prior_max_deg);
+    v("label_when_up_unknown", self.label_when_up_unknown);
   }
 };
 

@@ -109,7 +109,8 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
                : components::EstimateUp(r.planes, candidates,
                                         config_.validation.gravity_prior_tol_deg);
   } else {
-    if (const auto known = SequenceUp(frame, r.planes)) {
+    const auto known = SequenceUp(frame, r.planes);
+    if (known) {
       up = *known;
     } else {
       // Gravity from geometry: label against the camera-y prior first, then estimate up.
@@ -118,10 +119,20 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
       up = components::EstimateUp(r.planes, rough.candidates,
                                   config_.validation.gravity_prior_tol_deg);
     }
-    auto labels = components::LabelFromGeometry(r.planes, up.up_cam,
-                                                config_.validation.geometry_label_tol_deg);
-    candidates = std::move(labels.candidates);
-    rejected = std::move(labels.rejected);
+    if (known || config_.gravity.label_when_up_unknown) {
+      auto labels = components::LabelFromGeometry(r.planes, up.up_cam,
+                                                  config_.validation.geometry_label_tol_deg);
+      candidates = std::move(labels.candidates);
+      rejected = std::move(labels.rejected);
+    } else {
+      // No up yet and an ambiguous view (a tilted camera): geometry alone cannot tell a desk
+      // from a wall, so nothing is labelled in this frame.
+      up = components::UpEstimate{};  // reported as `prior`: up is not known
+      for (size_t i = 0; i < r.planes.size(); ++i)
+        rejected.push_back({static_cast<int>(i), r.planes[i].plane_cam,
+                            components::SemanticClass::kNone,
+                            components::RejectReason::kUpUnknown});
+    }
     r.timings.fusion_ms = MsSince(t0);
     t0 = Clock::now();
   }

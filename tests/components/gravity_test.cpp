@@ -389,8 +389,8 @@ TEST(GravityConfig, VisitsEveryFieldOnce) {
   FieldNames names;
   GravityConfig c;
   GravityConfig::VisitFields(c, names);
-  EXPECT_EQ(names.calls, 18);
-  EXPECT_EQ(names.seen.size(), 18u);
+  EXPECT_EQ(names.calls, 19);
+  EXPECT_EQ(names.seen.size(), 19u);
 }
 
 TEST(GravitySource, NamesRoundTrip) {

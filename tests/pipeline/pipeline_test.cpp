@@ -219,6 +219,26 @@ TEST(Pipeline, GeometryOnlyRejectsTheCupboardFrontKeepsTheWall) {
   EXPECT_TRUE(front_rejected);
 }
 
+/// With gravity.label_when_up_unknown off, a `none` frame without any known up (one unposed
+/// view: nothing confirmed yet) labels nothing: every plane is rejected as up_unknown.
+TEST(Pipeline, GeometryOnlyLabelsNothingWithoutUpWhenAsked) {
+  const auto seq = KitchenSequence(1);
+  RgbdFrame f = seq[0].frame;
+  f.T_world_camera.reset();
+  PipelineConfig cfg;
+  cfg.gravity.label_when_up_unknown = false;
+  Pipeline p(cfg, ClassMap::Preset("nyu40"));
+  const FrameResult r = p.ProcessFrame(f, semantics::LabelMap{});
+  ASSERT_FALSE(r.planes.empty());
+  ASSERT_EQ(r.up_source, components::UpSource::kPrior);
+  EXPECT_TRUE(r.components.empty());
+  ASSERT_EQ(r.rejected.size(), r.planes.size());
+  for (const auto& rj : r.rejected) EXPECT_EQ(rj.reason, components::RejectReason::kUpUnknown);
+  // The default labels from the per-frame estimate: the floor and the wall are found.
+  Pipeline q(PipelineConfig{}, ClassMap::Preset("nyu40"));
+  EXPECT_FALSE(q.ProcessFrame(f, semantics::LabelMap{}).components.empty());
+}
+
 TEST(Runtime, ThreadedSpinEqualsSynchronousSteps) {
   const auto seq = KitchenSequence(6);
   PipelineConfig cfg;
