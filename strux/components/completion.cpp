@@ -222,14 +222,18 @@ int TrackedFloorComponent(const std::vector<Component>& components, const Plane&
   return target;
 }
 
+/// Half-width of the tracked floor's band at depth z, metres: max(track_band_m, the clamped
+/// noise band of the labelled completion).
+double TrackBand(double z, const SensorConfig& sensor, const CompletionConfig& config) {
+  return std::max(config.track_band_m, std::clamp(config.sigma_factor * sensor.depth_noise.Sigma(z),
+                                                  config.min_band_m, config.max_band_m));
+}
+
 /// True when plane `p` is a piece of the tracked floor: normal within max_refit_angle_deg,
 /// centroid within the track band.
 bool OnTrackedFloor(const DetectedPlane& p, const Plane& floor_cam, const SensorConfig& sensor,
                     const CompletionConfig& config) {
-  const double z = p.centroid_cam.z();
-  const double band =
-      std::max(config.track_band_m, std::clamp(config.sigma_factor * sensor.depth_noise.Sigma(z),
-                                               config.min_band_m, config.max_band_m));
+  const double band = TrackBand(p.centroid_cam.z(), sensor, config);
   return p.plane_cam.AngleDeg(floor_cam) <= config.max_refit_angle_deg &&
          std::abs(floor_cam.SignedDistance(p.centroid_cam)) <= band;
 }
@@ -407,9 +411,7 @@ void CollectBand(const DepthImage& depth, const PinholeCamera& camera, int s,
       const double z = depth.MetresAt(i);
       if (!(z >= sensor.min_depth_m && z <= sensor.max_depth_m)) continue;
       const Eigen::Vector3d p = camera.Backproject(u, v, z);
-      const double band = std::clamp(config.sigma_factor * sensor.depth_noise.Sigma(z),
-                                     config.min_band_m, config.max_band_m);
-      if (std::abs(plane.SignedDistance(p)) > std::max(band, config.track_band_m)) continue;
+      if (std::abs(plane.SignedDistance(p)) > TrackBand(z, sensor, config)) continue;
       pixels->push_back(static_cast<int32_t>(i));
       stats->Add(p);
     }

@@ -6,6 +6,8 @@
 #include <cstddef>
 #include <numeric>
 
+#include "strux/components/geometry_labels.hpp"
+
 namespace strux::components {
 namespace {
 
@@ -16,10 +18,6 @@ constexpr double kAgreeMinShare = 0.2;  // floors and walls must agree when each
                                         // share of their weight (a light side cannot veto)
 
 double Rad(double deg) { return deg * M_PI / 180.0; }
-
-double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180.0 / M_PI;
-}
 
 Eigen::Vector3d Toward(const Eigen::Vector3d& v, const Eigen::Vector3d& ref) {
   return v.dot(ref) < 0.0 ? Eigen::Vector3d(-v) : v;
@@ -96,7 +94,7 @@ void Classify(const std::vector<WeightedNormal>& ns, const GravityConfig& c, Fit
     const Eigen::Vector3d up_h = TopEigenvector(Mh, f.up);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(Mv);
     const Eigen::Vector3d up_v = Toward(es.eigenvectors().col(0).normalized(), f.up);
-    f.agree = AngleDeg(up_h, up_v) <= c.agree_tol_deg;
+    f.agree = AngleBetweenDeg(up_h, up_v) <= c.agree_tol_deg;
   }
 }
 
@@ -159,7 +157,7 @@ std::vector<Fit> Hypotheses(const std::vector<WeightedNormal>& ns, const Eigen::
     if (!f.clear()) continue;
     bool merged = false;
     for (Fit& g : fits) {
-      if (AngleDeg(g.up, f.up) < kSameUpDeg) {
+      if (AngleBetweenDeg(g.up, f.up) < kSameUpDeg) {
         if (f.support() > g.support()) g = f;
         merged = true;
         break;
@@ -175,10 +173,10 @@ std::optional<Fit> BestNear(const std::vector<Fit>& fits, const Eigen::Vector3d&
                             double gate_deg) {
   std::optional<Fit> best;
   for (const Fit& f : fits) {
-    const double a = AngleDeg(f.up, ref);
+    const double a = AngleBetweenDeg(f.up, ref);
     if (a > gate_deg) continue;
     if (!best || f.support() > best->support() ||
-        (f.support() == best->support() && a < AngleDeg(best->up, ref)))
+        (f.support() == best->support() && a < AngleBetweenDeg(best->up, ref)))
       best = f;
   }
   return best;
@@ -195,14 +193,16 @@ std::optional<Fit> Unambiguous(const std::vector<Fit>& fits, const Eigen::Vector
   const double plausible = c.plausible_ratio * top;
   const Fit* best = nullptr;
   for (const Fit& f : fits) {
-    if (f.support() >= plausible && (!best || AngleDeg(f.up, prior) < AngleDeg(best->up, prior)))
+    if (f.support() >= plausible &&
+        (!best || AngleBetweenDeg(f.up, prior) < AngleBetweenDeg(best->up, prior)))
       best = &f;
   }
-  const double a_best = AngleDeg(best->up, prior);
+  const double a_best = AngleBetweenDeg(best->up, prior);
   if (a_best > max_tilt_deg) return std::nullopt;
   for (const Fit& f : fits) {
-    if (f.support() < plausible || AngleDeg(f.up, best->up) <= 2.0 * c.plane_tol_deg) continue;
-    if (AngleDeg(f.up, prior) < a_best + c.init_margin_deg) return std::nullopt;
+    if (f.support() < plausible || AngleBetweenDeg(f.up, best->up) <= 2.0 * c.plane_tol_deg)
+      continue;
+    if (AngleBetweenDeg(f.up, prior) < a_best + c.init_margin_deg) return std::nullopt;
   }
   return *best;
 }
@@ -397,7 +397,8 @@ GravityEstimate GravityTracker::Confirm(const std::vector<WeightedNormal>& norma
     pending_count_ = 0;
     return keep;
   }
-  const bool repeats = pending_cam_ && AngleDeg(*pending_cam_, f->up) <= config_.max_step_deg;
+  const bool repeats =
+      pending_cam_ && AngleBetweenDeg(*pending_cam_, f->up) <= config_.max_step_deg;
   pending_count_ = repeats ? pending_count_ + 1 : 1;
   pending_cam_ = f->up;
   if (pending_count_ >= config_.confirm_frames) {

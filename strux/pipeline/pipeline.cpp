@@ -12,6 +12,13 @@ double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+void SortByPlane(std::vector<components::RejectedPlane>& rejected) {
+  std::sort(rejected.begin(), rejected.end(),
+            [](const components::RejectedPlane& a, const components::RejectedPlane& b) {
+              return a.plane_index < b.plane_index;
+            });
+}
+
 }  // namespace
 
 Pipeline::Pipeline(const PipelineConfig& config, semantics::ClassMap class_map,
@@ -91,132 +98,123 @@ FrameResult Pipeline::Combine(const RgbdFrame& frame, GeometricResult geometric,
   r.timings.detect_ms = geometric.detect_ms;
   r.timings.segment_ms = semantic.segment_ms;
   r.timings.semantic_ms = semantic.semantic_ms;
-
-  // Known gravity, else the gravity tracker's (SequenceUp); per frame (EstimateUp) where neither
-  // has it. Stage 3: fusion (validated, labelled planes), or labels from geometry (`none`).
+  // Stage 3: fusion (validated, labelled planes), or labels from geometry (`none`), and up.
   auto t0 = Clock::now();
-  std::vector<components::Candidate> candidates;
-  std::vector<components::RejectedPlane> rejected;
-  components::UpEstimate up;
+  Labelled labelled = LabelPlanes(frame, semantic.semantic, r);
+  r.timings.fusion_ms = MsSince(t0);
+  t0 = Clock::now();
+  r.semantic_planes = std::move(semantic.semantic.planes);
+  // Stage 4: dangling removal + structural validation against gravity and the floor height.
+  const components::HeightFrame hf = ValidateComponents(frame, std::move(labelled), r);
+  // Stage 4b-c: completion, the free-top and furniture tests, their verdicts and the refit.
+  const Image<uint8_t> no_labels;
+  CompleteComponents(frame, r.has_segmentation ? semantic.semantic.class_image : no_labels, hf, r);
+  r.timings.validation_ms = MsSince(t0);
+  return r;
+}
+
+Pipeline::Labelled Pipeline::LabelPlanes(const RgbdFrame& frame,
+                                         const semantics::SemanticPlanesResult& semantic,
+                                         const FrameResult& r) {
+  // Up: known gravity, else the gravity tracker's (SequenceUp), else this frame's (EstimateUp).
+  Labelled out;
+  const double prior_tol = config_.validation.gravity_prior_tol_deg;
+  const auto known = SequenceUp(frame, r.planes);
   if (r.has_segmentation) {
-    auto fused = components::Fuse(r.planes, semantic.semantic, r.width, r.height, config_.fusion);
-    candidates = std::move(fused.validated);
-    rejected = std::move(fused.rejected);
-    r.timings.fusion_ms = MsSince(t0);
-    t0 = Clock::now();
-    const auto known = SequenceUp(frame, r.planes);
-    up = known ? *known
-               : components::EstimateUp(r.planes, candidates,
-                                        config_.validation.gravity_prior_tol_deg);
+    auto fused = components::Fuse(r.planes, semantic, r.width, r.height, config_.fusion);
+    out.candidates = std::move(fused.validated);
+    out.rejected = std::move(fused.rejected);
+    out.up = known ? *known : components::EstimateUp(r.planes, out.candidates, prior_tol);
+    return out;
+  }
+  if (known) {
+    out.up = *known;
   } else {
-    const auto known = SequenceUp(frame, r.planes);
-    if (known) {
-      up = *known;
-    } else {
-      // Gravity from geometry: label against the camera-y prior first, then estimate up.
-      const auto rough = components::LabelFromGeometry(r.planes, -Eigen::Vector3d::UnitY(),
-                                                       config_.validation.gravity_prior_tol_deg);
-      up = components::EstimateUp(r.planes, rough.candidates,
-                                  config_.validation.gravity_prior_tol_deg);
-    }
-    if (known || config_.gravity.label_when_up_unknown) {
-      auto labels = components::LabelFromGeometry(r.planes, up.up_cam,
-                                                  config_.validation.geometry_label_tol_deg);
-      candidates = std::move(labels.candidates);
-      rejected = std::move(labels.rejected);
-    } else {
-      // No up yet and an ambiguous view (a tilted camera): geometry alone cannot tell a desk
-      // from a wall, so nothing is labelled in this frame.
-      up = components::UpEstimate{};  // reported as `prior`: up is not known
-      for (size_t i = 0; i < r.planes.size(); ++i)
-        rejected.push_back({static_cast<int>(i), r.planes[i].plane_cam,
+    // Gravity from geometry: label against the camera-y prior first, then estimate up.
+    const auto rough =
+        components::LabelFromGeometry(r.planes, -Eigen::Vector3d::UnitY(), prior_tol);
+    out.up = components::EstimateUp(r.planes, rough.candidates, prior_tol);
+  }
+  if (known || config_.gravity.label_when_up_unknown) {
+    auto labels = components::LabelFromGeometry(r.planes, out.up.up_cam,
+                                                config_.validation.geometry_label_tol_deg);
+    out.candidates = std::move(labels.candidates);
+    out.rejected = std::move(labels.rejected);
+    return out;
+  }
+  // No up yet and an ambiguous view (a tilted camera): geometry alone cannot tell a desk from a
+  // wall, so nothing is labelled in this frame.
+  out.up = components::UpEstimate{};  // reported as `prior`: up is not known
+  for (size_t i = 0; i < r.planes.size(); ++i)
+    out.rejected.push_back({static_cast<int>(i), r.planes[i].plane_cam,
                             components::SemanticClass::kNone,
                             components::RejectReason::kUpUnknown});
-    }
-    r.timings.fusion_ms = MsSince(t0);
-    t0 = Clock::now();
-  }
-  r.semantic_planes = std::move(semantic.semantic.planes);
-  r.up_cam = up.up_cam;
-  r.up_source = up.source;
+  return out;
+}
 
-  // Stage 4: dangling removal + structural validation against gravity and the floor height.
+components::HeightFrame Pipeline::ValidateComponents(const RgbdFrame& frame, Labelled labelled,
+                                                     FrameResult& r) {
+  r.up_cam = labelled.up.up_cam;
+  r.up_source = labelled.up.source;
   components::ValidationContext ctx;
-  ctx.up_cam = up.up_cam;
+  ctx.up_cam = labelled.up.up_cam;
   ctx.T_world_camera = frame.T_world_camera;
   if (frame.T_world_camera && gravity_world_) ctx.up_world = -*gravity_world_;
-  if (up.source == components::UpSource::kWorld) ctx.up_world = gravity_tracker_.up_world();
+  if (labelled.up.source == components::UpSource::kWorld)
+    ctx.up_world = gravity_tracker_.up_world();
   ctx.floor_reference_m = floor_tracker_.Reference();
-  auto validated = validator_.Validate(r.planes, candidates, ctx);
+  auto validated = validator_.Validate(r.planes, labelled.candidates, ctx);
   if (frame.T_world_camera) floor_tracker_.Update(validated.floor_observations);
   r.components = std::move(validated.components);
   r.floor_height_m = validated.floor_height_m;
-  rejected.insert(rejected.end(), validated.rejected.begin(), validated.rejected.end());
-  std::sort(rejected.begin(), rejected.end(),
-            [](const components::RejectedPlane& a, const components::RejectedPlane& b) {
-              return a.plane_index < b.plane_index;
-            });
-  r.rejected = std::move(rejected);
+  r.rejected = std::move(labelled.rejected);
+  r.rejected.insert(r.rejected.end(), validated.rejected.begin(), validated.rejected.end());
   // With a pose and the sequence's floor: the floor's pieces are one component.
-  std::optional<Plane> tracked_floor_cam;
   if (frame.T_world_camera && floor_tracker_.ReferencePlane()) {
-    tracked_floor_cam =
-        floor_tracker_.ReferencePlane()->Transformed(frame.T_world_camera->inverse());
-    components::AbsorbTrackedFloorPieces(r.planes, *tracked_floor_cam, config_.sensor,
+    components::AbsorbTrackedFloorPieces(r.planes, *TrackedFloorCam(frame), config_.sensor,
                                          config_.completion, frame.T_world_camera, &r.components,
                                          &r.rejected);
   }
-  // Stage 4b: completion of the components with the labelled pixels on their planes (only with
-  // a segmentation: the `none` ablation has no labels to trust), then the free-top test.
-  {
-    const Image<uint8_t> no_labels;
-    const auto& cls = r.has_segmentation ? semantic.semantic.class_image : no_labels;
-    const SensorConfig& sensor = config_.sensor;
-    auto completed =
-        components::CompleteComponents(r.planes, r.components, cls, frame.depth, frame.camera,
-                                       r.inlier_stride_px, r.up_cam, sensor, config_.completion);
-    // With a pose and the sequence's floor: the frame's floor pixels join its floor.
-    if (tracked_floor_cam) {
-      components::CompleteFloorFromTrack(r.planes, r.components, *tracked_floor_cam, frame.depth,
-                                         frame.camera, r.inlier_stride_px, sensor,
-                                         config_.completion, &completed);
-    }
-    // Walls whose top edge is in view at furniture height under a counter or desk top.
-    std::optional<double> floor_height_cam;
-    if (r.floor_height_m) {
-      const double camera_h =
-          frame.T_world_camera
-              ? (ctx.up_world ? *ctx.up_world
-                              : Eigen::Vector3d(frame.T_world_camera->linear() * r.up_cam))
-                    .normalized()
-                    .dot(frame.T_world_camera->translation())
-              : 0.0;
-      floor_height_cam = *r.floor_height_m - camera_h;
-    }
-    components::FurnitureTopTest(r.planes, r.components, frame.depth, frame.camera,
-                                 r.inlier_stride_px, r.up_cam, floor_height_cam, config_.completion,
-                                 &completed);
-    // Stage 4c: with a pose, walls whose top is out of view inherit the free-top verdicts of
-    // earlier views of their world surface.
-    const std::vector<uint8_t> seen_free =
-        frame.T_world_camera
-            ? RememberFreeTops(frame, r.planes, r.components, completed,
-                               ctx.up_world
-                                   ? *ctx.up_world
-                                   : Eigen::Vector3d(frame.T_world_camera->linear() * r.up_cam))
-            : std::vector<uint8_t>(r.components.size(), 0);
-    auto finished = components::ApplyCompletion(
-        r.planes, std::move(r.components), std::move(completed), seen_free, frame.depth,
-        frame.camera, frame.T_world_camera, sensor, config_.completion);
-    r.components = std::move(finished.kept);
-    r.rejected.insert(r.rejected.end(), finished.rejected.begin(), finished.rejected.end());
-    std::sort(r.rejected.begin(), r.rejected.end(),
-              [](const components::RejectedPlane& a, const components::RejectedPlane& b) {
-                return a.plane_index < b.plane_index;
-              });
+  SortByPlane(r.rejected);
+  return components::MakeHeightFrame(ctx);
+}
+
+void Pipeline::CompleteComponents(const RgbdFrame& frame, const Image<uint8_t>& class_image,
+                                  const components::HeightFrame& hf, FrameResult& r) {
+  // Completion with the labelled pixels on the components' planes (only with a segmentation:
+  // the `none` ablation has no labels to trust), then the free-top test.
+  const SensorConfig& sensor = config_.sensor;
+  auto completed =
+      components::CompleteComponents(r.planes, r.components, class_image, frame.depth, frame.camera,
+                                     r.inlier_stride_px, r.up_cam, sensor, config_.completion);
+  // With a pose and the sequence's floor: the frame's floor pixels join its floor.
+  if (const auto tracked = TrackedFloorCam(frame)) {
+    components::CompleteFloorFromTrack(r.planes, r.components, *tracked, frame.depth, frame.camera,
+                                       r.inlier_stride_px, sensor, config_.completion, &completed);
   }
-  r.timings.validation_ms = MsSince(t0);
-  return r;
+  // Walls whose top edge is in view at furniture height under a counter or desk top (the floor
+  // height relative to the camera centre).
+  std::optional<double> floor_height_cam;
+  if (r.floor_height_m) floor_height_cam = *r.floor_height_m - hf.camera_height_m;
+  components::FurnitureTopTest(r.planes, r.components, frame.depth, frame.camera,
+                               r.inlier_stride_px, r.up_cam, floor_height_cam, config_.completion,
+                               &completed);
+  // Stage 4c: with a pose, walls whose top is out of view inherit the free-top verdicts of
+  // earlier views of their world surface.
+  const std::vector<uint8_t> seen_free =
+      frame.T_world_camera ? RememberFreeTops(frame, r.planes, r.components, completed, hf.up_world)
+                           : std::vector<uint8_t>(r.components.size(), 0);
+  auto finished = components::ApplyCompletion(
+      r.planes, std::move(r.components), std::move(completed), seen_free, frame.depth, frame.camera,
+      frame.T_world_camera, sensor, config_.completion);
+  r.components = std::move(finished.kept);
+  r.rejected.insert(r.rejected.end(), finished.rejected.begin(), finished.rejected.end());
+  SortByPlane(r.rejected);
+}
+
+std::optional<Plane> Pipeline::TrackedFloorCam(const RgbdFrame& frame) const {
+  if (!frame.T_world_camera || !floor_tracker_.ReferencePlane()) return std::nullopt;
+  return floor_tracker_.ReferencePlane()->Transformed(frame.T_world_camera->inverse());
 }
 
 std::vector<uint8_t> Pipeline::RememberFreeTops(const RgbdFrame& frame,

@@ -148,6 +148,25 @@ class Pipeline {
   const semantics::ClassMap& class_map() const { return semantic_.class_map(); }
 
  private:
+  /// Stage 3's output: labelled candidates, planes rejected on the way, and up.
+  struct Labelled {
+    std::vector<components::Candidate> candidates;
+    std::vector<components::RejectedPlane> rejected;
+    components::UpEstimate up;
+  };
+  /// Stage 3: fusion with the semantic planes, or labels from geometry (`none`), and up.
+  Labelled LabelPlanes(const RgbdFrame& frame, const semantics::SemanticPlanesResult& semantic,
+                       const FrameResult& r);
+  /// Stage 4 into `r` (components, rejections, up, floor height; the floor tracker updated);
+  /// returns the heights frame it validated in.
+  components::HeightFrame ValidateComponents(const RgbdFrame& frame, Labelled labelled,
+                                             FrameResult& r);
+  /// Stages 4b-c on `r`: completion, the free-top and furniture tests, the free-top memory,
+  /// their verdicts and the completion refit.
+  void CompleteComponents(const RgbdFrame& frame, const Image<uint8_t>& class_image,
+                          const components::HeightFrame& hf, FrameResult& r);
+  /// The floor tracker's plane in the camera frame of a posed frame, when it has one.
+  std::optional<Plane> TrackedFloorCam(const RgbdFrame& frame) const;
   /// Stage 4c on a posed frame: per component, 1 = a wall rejected by the free-top memory.
   std::vector<uint8_t> RememberFreeTops(const RgbdFrame& frame,
                                         const std::vector<DetectedPlane>& planes,

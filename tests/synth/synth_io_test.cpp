@@ -11,26 +11,16 @@
 #include "synth/presets.hpp"
 #include "synth/scene_io.hpp"
 #include "synth/sequence.hpp"
+#include "test_util.hpp"
 
 namespace strux::synth {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path TempDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() /
-                     ("strux_synth_io_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path TempDir(const std::string& name) { return testing::TempDir("synth_io_test", name); }
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using testing::Slurp;
 
 TEST(SynthSceneIo, PresetDescriptionsRoundTrip) {
   for (const auto& name : PresetNames()) {

@@ -1,10 +1,34 @@
 #pragma once
 /// Shared helpers for the simulator tests.
+#include <unistd.h>
+
 #include <Eigen/Geometry>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
 
 #include "synth/renderer.hpp"
 
 namespace strux::synth::testing {
+
+/// An empty folder strux_<suite>_<name>_<pid> under the system's temporary folder.
+inline std::filesystem::path TempDir(const std::string& suite, const std::string& name) {
+  const std::filesystem::path p =
+      std::filesystem::temp_directory_path() /
+      ("strux_" + suite + "_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p;
+}
+
+/// The bytes of file `p` (empty when it cannot be read).
+inline std::string Slurp(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
 
 /// A small render configuration (160 x 120, intrinsics scaled from the 640 x 480 default).
 inline RenderConfig SmallConfig() {
