@@ -4,15 +4,15 @@
 # segmenter factory, the runtime's dataset source and writers, the components run); it is
 # apps-internal and linked by the tool and by tests/apps.
 strux_add_library(NAME apps
-                  SOURCES config_loading.cpp option_parsing.cpp segmenter_factory.cpp
-                          detect_io.cpp components_run.cpp
+                  SOURCES config_loading.cpp option_parsing.cpp segmenter_factory.cpp progress.cpp
+                          detect_io.cpp components_run.cpp map_run.cpp
                   PUBLIC_DEPS strux::io strux::pipeline strux::labels CLI11::CLI11
                               Threads::Threads)
 if(TARGET strux::onnx)
   target_link_libraries(strux_apps PRIVATE strux::onnx)
 endif()
 add_executable(strux strux.cpp)
-foreach(cmd detect synth demo eval)
+foreach(cmd detect synth demo eval map)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd}.cpp)
     target_sources(strux PRIVATE cmd_${cmd}.cpp)
     string(TOUPPER ${cmd} CMD)

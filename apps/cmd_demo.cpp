@@ -2,7 +2,9 @@
 /// strux demo: renders a small synthetic apartment sequence (with label_pred/ and confidence/),
 /// reads it back through the TUM reader, runs the whole pipeline exactly as `strux detect
 /// --segmenter labels` does (RunComponentsDetect in apps/components_run.hpp) and scores the
-/// components against the exact ground truth with the metric of `strux eval frames` (strux::eval).
+/// components against the exact ground truth with the metric of `strux eval frames` (strux::eval),
+/// then maps the sequence as `strux map --segmenter labels` does (RunMap in apps/map_run.hpp, into
+/// DIR/map) and scores the map with the metric of `strux eval map`.
 #include <malloc.h>
 #include <stdlib.h>
 
@@ -21,8 +23,10 @@
 #include "apps/components_run.hpp"
 #include "apps/config_loading.hpp"
 #include "apps/detect_io.hpp"
+#include "apps/map_run.hpp"
 #include "apps/segmenter_factory.hpp"
 #include "eval/frame_eval.hpp"
+#include "eval/map_eval.hpp"
 #include "eval/synth_eval.hpp"
 #include "io/components_writer.hpp"
 #include "io/dataset.hpp"
@@ -143,6 +147,51 @@ void PrintPrf(const char* name, const eval::Counts& c) {
               c.Precision(), c.Recall(), c.F1(), c.tp, c.fn, c.fp, c.tp + c.fn);
 }
 
+/// "1 room", "2 rooms".
+std::string Count(int n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+/// Maps the sequence `dir` as `strux map --segmenter labels` does, into `map_dir`, and prints the
+/// map against the ground truth (the metric of `strux eval map`).
+void RunDemoMap(const io::Dataset& dataset, const std::vector<size_t>& frames,
+                const pipeline::PipelineConfig& pcfg, const SegmenterOptions& seg,
+                const std::string& dir, const std::string& map_dir,
+                const synth::GroundTruthScene& gt, bool kept) {
+  const MapRunSummary map = RunMap(dataset, frames, pcfg, seg, map_dir, /*quiet=*/true);
+  const eval::MapEvalConfig mcfg;  // the defaults of `strux eval map`
+  const eval::MapSequenceResult res = eval::EvaluateMapSequence(dir, map_dir, mcfg);
+  int gt_rooms = 0, gt_corridors = 0;
+  for (const auto& r : gt.rooms) (r.type == "corridor" ? gt_corridors : gt_rooms)++;
+  std::printf(
+      "\nmap (as strux map --segmenter labels) -> %s: %zu frames mapped, %d keyframes; mapping "
+      "%.2f ms/frame (median), rooms + scene graph %.1f ms\n",
+      map_dir.c_str(), map.frames_mapped, map.nodes.keyframe, map.median_map_ms, map.graph_ms);
+  std::printf(
+      "  components: %d (%s, %s) for %d ground-truth planes seen (as strux eval map: >= %d px in "
+      ">= %d frames): P %.3f  R %.3f  F1 %.3f   (TP %d, FN %d, FP %d)\n",
+      res.map_components, Count(map.walls, "wall", "walls").c_str(),
+      Count(map.floors, "floor", "floors").c_str(), res.required_units, mcfg.min_pixels,
+      mcfg.min_frames, res.components.Precision(), res.components.Recall(), res.components.F1(),
+      res.components.tp, res.components.fn, res.components.fp);
+  std::printf(
+      "  spaces: %s, %s, %s found; the scene has %s and %s (%d and %d walked in); matched by "
+      "floor IoU >= %.2f: rooms %d of %d, corridors %d of %d\n",
+      Count(map.rooms, "room", "rooms").c_str(),
+      Count(map.corridors, "corridor", "corridors").c_str(),
+      Count(map.nodes.door, "door", "doors").c_str(), Count(gt_rooms, "room", "rooms").c_str(),
+      Count(gt_corridors, "corridor", "corridors").c_str(), res.rooms.tp + res.rooms.fn,
+      res.corridors.tp + res.corridors.fn, mcfg.min_room_iou, res.rooms.tp,
+      res.rooms.tp + res.rooms.fn, res.corridors.tp, res.corridors.tp + res.corridors.fn);
+  if (kept) {
+    std::printf("  3D scene graph: open %s in a browser\n", map.viewer_path.c_str());
+  } else {
+    std::printf(
+        "  3D scene graph: run with --keep or --out DIR, then open DIR/map/viewer.html in a "
+        "browser (the temporary folder is removed)\n");
+  }
+}
+
 void RunDemo(const DemoOptions& o) {
   // Frame buffers are allocated and freed at frame rate: keep them on the heap instead of
   // mmap/munmap, whose page faults cost more than the ray casting itself (notably in VMs).
@@ -233,10 +282,16 @@ void RunDemo(const DemoOptions& o) {
       "%.2f; pipeline %.2f (without segmenter)\n",
       MedianOf(scoring.detect_ms), MedianOf(scoring.segment_ms), MedianOf(scoring.semantic_ms),
       MedianOf(scoring.fusion_ms), MedianOf(scoring.validation_ms), MedianOf(scoring.pipeline_ms));
-  std::printf("demo total %.2f s\n", Ms(t0, Clock::now()) / 1000.0);
-  if (!cleanup.active) std::printf("sequence and strux detect output kept in %s\n", dir.c_str());
-  if (scoring.kept == 0)
+  if (scoring.kept == 0) {
+    if (!cleanup.active) std::printf("sequence and strux detect output kept in %s\n", dir.c_str());
     throw std::runtime_error("strux demo: the pipeline found no wall or floor component");
+  }
+
+  // 4. The building map and 3D scene graph of the same frames.
+  RunDemoMap(*dataset, all, pcfg, seg, dir, dir + "/map", gt, !cleanup.active);
+  std::printf("demo total %.2f s\n", Ms(t0, Clock::now()) / 1000.0);
+  if (!cleanup.active)
+    std::printf("sequence, strux detect output (pred/) and map (map/) kept in %s\n", dir.c_str());
 }
 
 }  // namespace
@@ -246,9 +301,11 @@ void RegisterDemo(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "demo",
       "Render a synthetic apartment, run the whole pipeline on it (strux detect --segmenter "
-      "labels) and score it against ground truth");
-  cmd->add_option("--out", opts->out_dir,
-                  "Keep the rendered sequence (and the detect output in OUT/pred) in this folder");
+      "labels), map it (strux map) and score both against ground truth");
+  cmd->add_option(
+      "--out", opts->out_dir,
+      "Keep the rendered sequence (the detect output in OUT/pred, the map and its viewer.html "
+      "in OUT/map) in this folder");
   cmd->add_option("--preset", opts->preset, "Scene preset")->capture_default_str();
   cmd->add_option("--seed", opts->seed, "Seed")->capture_default_str();
   cmd->add_option("--frames", opts->frames, "Number of frames")->capture_default_str();

@@ -18,6 +18,7 @@
 #include "eval/floor_eval.hpp"
 #include "eval/synth_eval.hpp"
 #endif
+#include "eval/map_eval.hpp"  // header-only config
 
 namespace strux::apps {
 namespace {
@@ -34,6 +35,13 @@ struct EvalOptions {
   double min_coverage = 0.30;
   int min_pixels = 1000;
   double min_fraction = 0.01;
+};
+
+struct MapEvalOptions {
+  std::vector<std::string> gt;
+  std::vector<std::string> pred;
+  std::string json;
+  eval::MapEvalConfig config;  // the tolerances, bound to their options
 };
 
 struct FloorOptions {
@@ -53,25 +61,25 @@ struct FloorOptions {
 #ifdef STRUX_HAS_EVAL
 /// (gt, pred) pairs: given pairwise, or one folder of sequences each (GT/<name>/scene.json with
 /// PRED/<name>/components.jsonl).
-std::vector<std::pair<std::string, std::string>> Pairs(const EvalOptions& o) {
-  if (o.gt.size() != o.pred.size())
+std::vector<std::pair<std::string, std::string>> Pairs(const std::vector<std::string>& gt,
+                                                       const std::vector<std::string>& pred) {
+  if (gt.size() != pred.size())
     throw std::runtime_error("give --gt and --pred the same number of times");
   std::vector<std::pair<std::string, std::string>> out;
-  for (size_t i = 0; i < o.gt.size(); ++i) {
-    if (fs::exists(fs::path(o.gt[i]) / "scene.json")) {
-      out.emplace_back(o.gt[i], o.pred[i]);
+  for (size_t i = 0; i < gt.size(); ++i) {
+    if (fs::exists(fs::path(gt[i]) / "scene.json")) {
+      out.emplace_back(gt[i], pred[i]);
       continue;
     }
-    if (!fs::is_directory(o.gt[i]))
-      throw std::runtime_error(o.gt[i] + ": no such ground-truth folder");
+    if (!fs::is_directory(gt[i])) throw std::runtime_error(gt[i] + ": no such ground-truth folder");
     std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(o.gt[i]))
+    for (const auto& e : fs::directory_iterator(gt[i]))
       if (fs::exists(e.path() / "scene.json")) names.push_back(e.path().filename().string());
     std::sort(names.begin(), names.end());
     if (names.empty())
-      throw std::runtime_error(o.gt[i] + ": neither scene.json nor sequence folders with one");
+      throw std::runtime_error(gt[i] + ": neither scene.json nor sequence folders with one");
     for (const auto& n : names)
-      out.emplace_back((fs::path(o.gt[i]) / n).string(), (fs::path(o.pred[i]) / n).string());
+      out.emplace_back((fs::path(gt[i]) / n).string(), (fs::path(pred[i]) / n).string());
   }
   return out;
 }
@@ -91,13 +99,22 @@ void RunEvalFrames(const EvalOptions& o) {
   cfg.min_visible_fraction = o.min_fraction;
   cfg.Validate();
   std::vector<eval::SequenceResult> results;
-  for (const auto& [gt, pred] : Pairs(o)) {
+  for (const auto& [gt, pred] : Pairs(o.gt, o.pred)) {
     results.push_back(eval::EvaluateSynthSequence(gt, pred, cfg));
     if (results.back().sequence.empty()) results.back().sequence = fs::path(gt).filename().string();
   }
   std::fputs(eval::FormatTable(results).c_str(), stdout);
   if (!o.csv.empty()) WriteText(o.csv, eval::FormatCsv(results));
   if (!o.json.empty()) WriteText(o.json, eval::FormatJson(results));
+}
+
+void RunEvalMap(const MapEvalOptions& o) {
+  o.config.Validate();
+  std::vector<eval::MapSequenceResult> results;
+  for (const auto& [gt, pred] : Pairs(o.gt, o.pred))
+    results.push_back(eval::EvaluateMapSequence(gt, pred, o.config));
+  std::fputs(eval::FormatMapTable(results).c_str(), stdout);
+  if (!o.json.empty()) WriteText(o.json, eval::FormatMapJson(results));
 }
 
 void RunEvalFloor(const FloorOptions& o) {
@@ -172,6 +189,39 @@ void RegisterEvalFloor(CLI::App* sub) {
   });
 }
 
+void RegisterEvalMap(CLI::App* sub) {
+  auto o = std::make_shared<MapEvalOptions>();
+  CLI::App* map = sub->add_subcommand(
+      "map",
+      "Map-level precision/recall/F1 of strux map's components, rooms and corridors "
+      "against strux synth ground truth");
+  map->add_option("--gt", o->gt, "strux synth sequence folder (or a folder of them)")->required();
+  map->add_option("--pred", o->pred, "strux map output folder (or a folder of them)")->required();
+  map->add_option("--json", o->json, "Also write the table as JSON");
+  map->add_option("--angle-tol-deg", o->config.angle_tol_deg,
+                  "Max normal angle of a match, degrees")
+      ->capture_default_str();
+  map->add_option("--offset-tol-m", o->config.offset_tol_m,
+                  "Max distance of a component's centroid to the true plane, metres")
+      ->capture_default_str();
+  map->add_option("--min-pixels", o->config.min_pixels,
+                  "A plane is clearly visible in a frame with this many pixels")
+      ->capture_default_str();
+  map->add_option("--min-frames", o->config.min_frames,
+                  "A plane must be found when clearly visible in this many frames")
+      ->capture_default_str();
+  map->add_option("--min-room-iou", o->config.min_room_iou,
+                  "Min floor-polygon IoU of a matched room")
+      ->capture_default_str();
+  map->callback([o]() {
+#ifdef STRUX_HAS_EVAL
+    RunEvalMap(*o);
+#else
+    throw std::runtime_error("strux was built without strux::eval (needs strux::synth_io)");
+#endif
+  });
+}
+
 }  // namespace
 
 void RegisterEval(CLI::App& app) {
@@ -204,6 +254,7 @@ void RegisterEval(CLI::App& app) {
 #endif
   });
   RegisterEvalFloor(sub);
+  RegisterEvalMap(sub);
 }
 
 }  // namespace strux::apps

@@ -11,5 +11,6 @@ void RegisterDetect(CLI::App& app);  ///< strux detect: planes (and components) 
 void RegisterSynth(CLI::App& app);   ///< strux synth: render a synthetic sequence.
 void RegisterDemo(CLI::App& app);    ///< strux demo: the whole pipeline on a built-in sample.
 void RegisterEval(CLI::App& app);    ///< strux eval: metrics against ground truth.
+void RegisterMap(CLI::App& app);     ///< strux map: the building map and its scene graph.
 
 }  // namespace strux::apps

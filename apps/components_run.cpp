@@ -3,6 +3,8 @@
 /// writers to the runtime, runs it and publishes the outputs.
 #include "apps/components_run.hpp"
 
+#include <unistd.h>
+
 #include <Eigen/Core>
 #include <chrono>
 #include <cstdio>
@@ -11,12 +13,12 @@
 
 #include "apps/detect_io.hpp"
 #include "apps/option_parsing.hpp"
+#include "apps/progress.hpp"
 #include "io/config_yaml.hpp"
 
 namespace strux::apps {
-namespace {
 
-void PrintSummary(const ComponentsRunSummary& sum) {
+void PrintComponentsSummary(const ComponentsRunSummary& sum) {
   std::printf(
       "strux detect: %zu frames (%zu skipped), %zu walls + %zu floors; median %.2f ms/frame "
       "pipeline without segmenter, %.2f ms segmenter; %.1f frames/s end-to-end -> %s, %s\n",
@@ -24,8 +26,6 @@ void PrintSummary(const ComponentsRunSummary& sum) {
       sum.wall_s > 0 ? sum.frames / sum.wall_s : 0.0, sum.planes_path.c_str(),
       sum.components_path.c_str());
 }
-
-}  // namespace
 
 ComponentsRunSummary RunComponentsDetect(const io::Dataset& dataset,
                                          const std::vector<size_t>& selected,
@@ -45,12 +45,14 @@ ComponentsRunSummary RunComponentsDetect(const io::Dataset& dataset,
   PendingTextFile config_file(out_dir, "pipeline_config.yaml",
                               "# strux detect --dataset " + dataset.Describe() + " --segmenter " +
                                   o.segmenter + "\n" + io::ConfigToYaml(cfg));
-  DatasetSource source(dataset, selected);
-  std::vector<pipeline::ResultSink*> sinks{&planes, &components};
+  Progress progress(!quiet && ::isatty(::fileno(stderr)) == 1, selected);
+  DatasetSource source(dataset, selected, [&progress](const std::string& w) { progress.Warn(w); });
+  std::vector<pipeline::ResultSink*> sinks{&planes, &components, &progress};
   sinks.insert(sinks.end(), extra_sinks.begin(), extra_sinks.end());
   pipeline::Runtime runtime(pipe, seg.segmenter.get(), sinks);
   const auto t0 = std::chrono::steady_clock::now();
   RunToEnd(runtime, source, o.sync);
+  progress.Finish();
   ComponentsRunSummary sum;
   sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (components.pipeline_ms().empty())
@@ -64,7 +66,6 @@ ComponentsRunSummary RunComponentsDetect(const io::Dataset& dataset,
   sum.floors = components.floors();
   sum.median_pipeline_ms = MedianOf(components.pipeline_ms());
   sum.median_segment_ms = MedianOf(components.segment_ms());
-  if (!quiet) PrintSummary(sum);
   return sum;
 }
 

@@ -31,12 +31,15 @@ struct ComponentsRunSummary {
 /// DIR/planes.jsonl, DIR/components.jsonl, DIR/masks/ (unless o.no_masks) and
 /// DIR/pipeline_config.yaml, all under their final names only on success. `cfg` is the
 /// effective config before the command-line overrides in `o` (--camera-height). `extra_sinks`
-/// also receive every result, in frame order (the demo scores them). Prints a one-line summary
-/// unless `quiet`. Throws for bad options (MakeSegmenter, --gravity), when an output cannot be
-/// written, and when no frame could be processed.
+/// also receive every result, in frame order (the demo scores them, the map maps them). Shows a
+/// progress bar on a terminal unless `quiet`. Throws for bad options (MakeSegmenter, --gravity),
+/// when an output cannot be written, and when no frame could be processed.
 ComponentsRunSummary RunComponentsDetect(
     const io::Dataset& dataset, const std::vector<size_t>& selected, pipeline::PipelineConfig cfg,
     const SegmenterOptions& o, const std::string& out_dir, bool quiet,
     const std::vector<pipeline::ResultSink*>& extra_sinks = {});
+
+/// Prints the one-line summary of `strux detect --segmenter ...` on stdout.
+void PrintComponentsSummary(const ComponentsRunSummary& sum);
 
 }  // namespace strux::apps

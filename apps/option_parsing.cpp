@@ -63,4 +63,32 @@ std::pair<size_t, size_t> ParseFrameRange(const std::string& text, size_t size) 
   return {a, b};
 }
 
+void AddDatasetOptions(CLI::App* sub, DatasetCliOptions& o) {
+  sub->add_option("--dataset", o.dataset,
+                  "Dataset spec KIND:DIR, KIND one of tum, icl, scannet, 7scenes")
+      ->required();
+  sub->add_option("--frames", o.frames, "Half-open frame range A:B (B optional), e.g. 100:200");
+  sub->add_option("--stride", o.stride, "Process every K-th frame of the range")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--intrinsics", o.intrinsics, "Override intrinsics: fx,fy,cx,cy (pixels)");
+  sub->add_option("--depth-scale", o.depth_scale, "Override raw depth units per metre")
+      ->check(CLI::PositiveNumber);
+}
+
+io::DatasetOptions ReaderOptions(const DatasetCliOptions& o, bool load_color) {
+  io::DatasetOptions dopt;
+  if (!o.intrinsics.empty()) dopt.intrinsics = ParseIntrinsics(o.intrinsics);
+  if (o.depth_scale != 0.0) dopt.depth_scale = o.depth_scale;
+  dopt.load_color = load_color;
+  return dopt;
+}
+
+std::vector<size_t> SelectFrames(const DatasetCliOptions& o, size_t size) {
+  if (o.stride == 0) throw std::runtime_error("--stride must be >= 1");
+  const auto [first, last] = ParseFrameRange(o.frames, size);
+  std::vector<size_t> selected;
+  for (size_t i = first; i < last; i += o.stride) selected.push_back(i);
+  return selected;
+}
+
 }  // namespace strux::apps

@@ -1,15 +1,39 @@
 #pragma once
 /// \file option_parsing.hpp
-/// Parsers of the text options of `strux detect` (--frames, --intrinsics, --gravity). Each
-/// throws std::runtime_error naming the option and the bad text. Apps-internal.
+/// Parsers of the text options of `strux detect` and `strux map` (--frames, --intrinsics,
+/// --gravity), each throwing std::runtime_error naming the option and the bad text, and the
+/// dataset options both commands share. Apps-internal.
 
+#include <CLI/CLI.hpp>
 #include <Eigen/Core>
 #include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "io/dataset.hpp"
+
 namespace strux::apps {
+
+/// The dataset options of `strux detect` and `strux map`.
+struct DatasetCliOptions {
+  std::string dataset;       ///< --dataset KIND:DIR.
+  std::string frames;        ///< --frames A:B.
+  size_t stride = 1;         ///< --stride K.
+  std::string intrinsics;    ///< --intrinsics fx,fy,cx,cy.
+  double depth_scale = 0.0;  ///< --depth-scale S (0: the dataset's).
+};
+
+/// Adds --dataset (required), --frames, --stride, --intrinsics and --depth-scale to `sub`,
+/// stored into `o` (which must outlive parsing).
+void AddDatasetOptions(CLI::App* sub, DatasetCliOptions& o);
+
+/// The reader options of `o` (intrinsics and depth-scale overrides; colour decoded only when
+/// `load_color`). Throws std::runtime_error naming the option for a bad --intrinsics.
+io::DatasetOptions ReaderOptions(const DatasetCliOptions& o, bool load_color);
+
+/// The frame indices --frames and --stride select from a dataset of `size` frames.
+std::vector<size_t> SelectFrames(const DatasetCliOptions& o, size_t size);
 
 /// Parses a comma-separated list of finite numbers given to `option` (e.g. "--gravity");
 /// throws std::runtime_error naming the option and the bad token.

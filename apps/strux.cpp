@@ -18,6 +18,9 @@ int main(int argc, char** argv) {
 #ifdef STRUX_HAS_CMD_DEMO
   strux::apps::RegisterDemo(app);
 #endif
+#ifdef STRUX_HAS_CMD_MAP
+  strux::apps::RegisterMap(app);
+#endif
 #ifdef STRUX_HAS_CMD_EVAL
   strux::apps::RegisterEval(app);
 #endif

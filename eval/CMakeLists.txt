@@ -3,7 +3,7 @@
 # header-only (Eigen + strux/geometry) so that the detector tests and the bench can use it
 # without linking this library.
 if(TARGET strux::synth_io)
-  strux_add_library(NAME eval SOURCES frame_eval.cpp synth_eval.cpp floor_eval.cpp
+  strux_add_library(NAME eval SOURCES frame_eval.cpp synth_eval.cpp floor_eval.cpp map_eval.cpp
                     PUBLIC_DEPS strux::geometry
                     PRIVATE_DEPS strux::synth_io strux::io strux::pipeline
                                  nlohmann_json::nlohmann_json)

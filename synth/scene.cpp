@@ -23,31 +23,6 @@ std::string Pt(const Vector2d& p) {
   throw std::invalid_argument("scene description: " + what);
 }
 
-double SignedArea(const std::vector<Vector2d>& poly) {
-  double a = 0.0;
-  for (size_t i = 0; i < poly.size(); ++i) {
-    const Vector2d& p = poly[i];
-    const Vector2d& q = poly[(i + 1) % poly.size()];
-    a += p.x() * q.y() - q.x() * p.y();
-  }
-  return 0.5 * a;
-}
-
-double SegmentDistance2D(const Vector2d& p, const Vector2d& a, const Vector2d& b) {
-  const Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * ab)).norm();
-}
-
-double DistanceToPolygonBoundary(const std::vector<Vector2d>& poly, const Vector2d& p) {
-  double best = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < poly.size(); ++i) {
-    best = std::min(best, SegmentDistance2D(p, poly[i], poly[(i + 1) % poly.size()]));
-  }
-  return best;
-}
-
 /// Straight wall pieces after expanding arcs: from, to, and the source wall index.
 struct StraightWall {
   Vector2d from, to;
@@ -207,22 +182,9 @@ uint32_t Mix(uint64_t a, uint64_t b) {
 
 }  // namespace
 
-bool PointInPolygon(const std::vector<Vector2d>& poly, const Vector2d& p) {
-  bool inside = false;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Vector2d& a = poly[i];
-    const Vector2d& b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-      inside = !inside;
-    }
-  }
-  return inside;
-}
-
 double Obstacle::Distance(const Vector3d& p) const {
   if (!is_box) {
-    const double d2 = SegmentDistance2D(p.head<2>(), a, b);
+    const double d2 = SegmentDistance(p.head<2>(), a, b);
     const double dz = p.z() < z0 ? z0 - p.z() : (p.z() > z1 ? p.z() - z1 : 0.0);
     return std::hypot(d2, dz);
   }
@@ -317,8 +279,8 @@ void ValidateSceneDescription(const SceneDescription& desc) {
       for (double x = box.min().x() + step / 2; x < box.max().x(); x += step) {
         for (double y = box.min().y() + step / 2; y < box.max().y(); y += step) {
           const Vector2d p(x, y);
-          if (PointInPolygon(A, p) && PointInPolygon(B, p) &&
-              DistanceToPolygonBoundary(A, p) > 1e-3 && DistanceToPolygonBoundary(B, p) > 1e-3) {
+          if (PointInPolygon(A, p) && PointInPolygon(B, p) && BoundaryDistance(A, p) > 1e-3 &&
+              BoundaryDistance(B, p) > 1e-3) {
             Fail("rooms '" + desc.rooms[i].name + "' and '" + desc.rooms[j].name +
                  "' overlap (near " + Pt(p) + ")");
           }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "strux/geometry/plane.hpp"
+#include "strux/geometry/polygon.hpp"
 #include "synth/ground_truth.hpp"
 
 namespace strux::synth {
@@ -137,9 +138,6 @@ void ValidateSceneDescription(const SceneDescription& desc);
 
 /// Validates `desc` and builds its scene model (surfaces, planes, components, rooms).
 SceneModel BuildScene(const SceneDescription& desc);
-
-/// True when (x, y) lies inside the simple polygon (even-odd rule).
-bool PointInPolygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p);
 
 }  // namespace strux::synth
 

@@ -39,16 +39,6 @@ std::vector<Door> FindDoors(const SceneModel& scene) {
   return doors;
 }
 
-double BoundaryDistance(const std::vector<Vector2d>& poly, const Vector2d& p) {
-  double best = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < poly.size(); ++i) {
-    const Vector2d a = poly[i], ab = poly[(i + 1) % poly.size()] - a;
-    const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
-    best = std::min(best, (p - (a + t * ab)).norm());
-  }
-  return best;
-}
-
 /// Free 2D distance from `p` along `dir` to the nearest wall rectangle spanning height z.
 double FreeDistance(const SceneModel& scene, const Vector2d& p, const Vector2d& dir, double z) {
   double best = 20.0;

@@ -32,6 +32,9 @@ enum class RejectReason {
   kWallNotVertical,       ///< A wall whose normal is not horizontal within tolerance.
   kWallNotPerpendicular,  ///< A wall not perpendicular to this frame's floor.
   kTooSmall,              ///< Plane extent below the validation minimum area.
+  kEdgeOn,                ///< Seen edge-on: the viewing ray to its centroid is nearly in the
+                          ///< plane (the flying pixels of a depth edge, which form a fan of rays
+                          ///< through the camera, or a surface too oblique to measure).
   kWallFreeTop,           ///< A "wall" whose top edge occludes something behind it (a cabinet
                           ///< front, a partition): walls reach the ceiling (completion.hpp).
   kWallFreeTopSeen,       ///< A "wall" whose top is out of view, on a surface seen with a free
@@ -80,7 +83,7 @@ namespace strux {
 template <>
 struct EnumNames<components::RejectReason> {
   using R = components::RejectReason;
-  static constexpr std::array<std::pair<R, const char*>, 14> kTable{
+  static constexpr std::array<std::pair<R, const char*>, 15> kTable{
       {{R::kNoSemanticMatch, "no_semantic_match"},
        {R::kNotBuildingClass, "not_building_class"},
        {R::kOblique, "oblique"},
@@ -92,6 +95,7 @@ struct EnumNames<components::RejectReason> {
        {R::kWallNotVertical, "wall_not_vertical"},
        {R::kWallNotPerpendicular, "wall_not_perpendicular"},
        {R::kTooSmall, "too_small"},
+       {R::kEdgeOn, "edge_on"},
        {R::kWallFreeTop, "wall_free_top"},
        {R::kWallFreeTopSeen, "wall_free_top_seen"},
        {R::kWallFurnitureTop, "wall_furniture_top"}}};

@@ -53,6 +53,13 @@ Component MakeComponent(const std::vector<DetectedPlane>& planes, const Candidat
   return comp;
 }
 
+bool IsEdgeOn(const DetectedPlane& plane, double max_view_angle_deg) {
+  if (max_view_angle_deg >= 90.0) return false;
+  // For the centroid c on the plane, |n . c| = d: the cosine of the viewing angle is d / |c|.
+  const double range = plane.centroid_cam.norm();
+  return range > 0.0 && plane.plane_cam.d < std::cos(Deg2Rad(max_view_angle_deg)) * range;
+}
+
 BuildingCandidates RemoveDangling(const std::vector<DetectedPlane>& planes,
                                   const std::vector<Candidate>& candidates,
                                   const ValidationConfig& config,
@@ -64,6 +71,8 @@ BuildingCandidates RemoveDangling(const std::vector<DetectedPlane>& planes,
       Reject(planes, c, RejectReason::kNotBuildingClass, rejected);
     } else if (p.extent_m.x() * p.extent_m.y() < config.min_area_m2) {  // metric: any resolution
       Reject(planes, c, RejectReason::kTooSmall, rejected);
+    } else if (IsEdgeOn(p, config.max_view_angle_deg)) {
+      Reject(planes, c, RejectReason::kEdgeOn, rejected);
     } else {
       (c.label == SemanticClass::kWall ? out.walls : out.floors).push_back(&c);
     }

@@ -1,7 +1,7 @@
 #pragma once
 /// \file structural_validation.hpp
 /// Stage 4 of the paper (post-processing), "dangling removal and structural validation":
-///   1. RemoveDangling: only walls and floors of at least min_area_m2 stay;
+///   1. RemoveDangling: only walls and floors of at least min_area_m2, not seen edge-on, stay;
 ///   2. CheckFloorCandidates: floors horizontal, facing up and below the camera (by the camera
 ///      height prior until the sequence's floor is known);
 ///   3. ChooseFloorReference: the floor height (known camera height, the FloorTracker's
@@ -40,13 +40,18 @@ struct ValidationConfig {
   /// below the camera, metres. 0.9 m suits hand-held cameras (held at 1.1-1.7 m: a table top at
   /// 0.75 m is then 0.35-0.95 m below); set it lower for robots and low scans.
   double min_floor_below_camera_m = 0.9;
-  double camera_height_m = 0.0;         ///< Known camera height above the floor, metres (0: use the
-                                        ///< floor tracker / the frame's floors instead).
-  double min_area_m2 = 0.0;             ///< Smallest plane extent (major x minor side) of a
-                                        ///< component, m^2 (0 = any size).
-  double frame_floor_min_share = 0.25;  ///< Unposed: the floor is the lowest candidate with this
-                                        ///< share of the best-supported one's inliers.
-  CoplanarMergeOptions merge;           ///< One component per plane (coplanar_merge.hpp).
+  double camera_height_m = 0.0;  ///< Known camera height above the floor, metres (0: use the
+                                 ///< floor tracker / the frame's floors instead).
+  double min_area_m2 = 0.0;      ///< Smallest plane extent (major x minor side) of a
+                                 ///< component, m^2 (0 = any size).
+  /// A plane whose normal makes more than this angle with the viewing ray to its centroid is
+  /// seen edge-on and is no component, degrees. Planes through the camera centre (depth-edge
+  /// flying pixels) sit at 85-90 deg; walls and floors that the sensor can measure stay below
+  /// 75 deg on the strux synth presets.
+  double max_view_angle_deg = 80.0;
+  double frame_floor_min_share = 0.25;   ///< Unposed: the floor is the lowest candidate with this
+                                         ///< share of the best-supported one's inliers.
+  CoplanarMergeOptions merge;            ///< One component per plane (coplanar_merge.hpp).
   double geometry_label_tol_deg = 30.0;  ///< `none`: planes within this of horizontal/vertical
                                          ///< become floor/wall candidates (then validated).
   double gravity_prior_tol_deg = 45.0;   ///< Gravity estimation: planes within this of the prior
@@ -68,6 +73,8 @@ struct ValidationConfig {
     if (!(camera_height_m >= 0.0 && camera_height_m < 100.0))
       fail("camera_height_m: must be in [0, 100) m");
     if (!(min_area_m2 >= 0.0)) fail("min_area_m2: must be >= 0");
+    if (!(max_view_angle_deg > 0.0 && max_view_angle_deg <= 90.0))
+      fail("max_view_angle_deg: must be in (0, 90] deg (90 = off)");
     if (!(frame_floor_min_share > 0.0 && frame_floor_min_share <= 1.0))
       fail("frame_floor_min_share: must be in (0, 1]");
     if (!(merge.angle_deg > 0.0 && merge.angle_deg < 90.0))
@@ -86,12 +93,17 @@ struct ValidationConfig {
     v("min_floor_below_camera_m", self.min_floor_below_camera_m);
     v("camera_height_m", self.camera_height_m);
     v("min_area_m2", self.min_area_m2);
+    v("max_view_angle_deg", self.max_view_angle_deg);
     v("frame_floor_min_share", self.frame_floor_min_share);
     v("merge", self.merge);
     v("geometry_label_tol_deg", self.geometry_label_tol_deg);
     v("gravity_prior_tol_deg", self.gravity_prior_tol_deg);
   }
 };
+
+/// True when `plane` is seen edge-on: the angle between its normal and the viewing ray to its
+/// centroid exceeds `max_view_angle_deg` (>= 90: never).
+bool IsEdgeOn(const DetectedPlane& plane, double max_view_angle_deg);
 
 /// Per-frame inputs of the validator besides the planes.
 struct ValidationContext {

@@ -89,6 +89,18 @@ struct PlaneStats {
     sum -= other.sum;
     sum_outer -= other.sum_outer;
   }
+  /// The same points moved by the rigid transform T_b_a (sums given in frame a, result in b).
+  PlaneStats Transformed(const Eigen::Isometry3d& T_b_a) const {
+    const Eigen::Matrix3d R = T_b_a.linear();
+    const Eigen::Vector3d t = T_b_a.translation();
+    const Eigen::Vector3d Rs = R * sum;
+    PlaneStats out;
+    out.count = count;
+    out.sum = Rs + count * t;
+    out.sum_outer = R * sum_outer * R.transpose() + Rs * t.transpose() + t * Rs.transpose() +
+                    count * t * t.transpose();
+    return out;
+  }
   /// Least-squares plane (smallest eigenvector of the covariance); std::nullopt for fewer than
   /// three points. The normal is oriented toward the frame origin (camera: canonical d >= 0).
   std::optional<PlaneFit> Fit() const {

@@ -21,6 +21,7 @@
 #include "strux/geometry/frame.hpp"
 #include "strux/geometry/sensor.hpp"
 #include "strux/pipeline/keyframes.hpp"
+#include "strux/pipeline/map_config.hpp"
 #include "strux/semantics/class_map.hpp"
 #include "strux/semantics/segmenter.hpp"
 #include "strux/semantics/semantic_planes.hpp"
@@ -39,6 +40,7 @@ struct PipelineConfig {
   components::FreeTopMemoryConfig free_top_memory;  ///< Stage 4c: free-top verdicts over time.
   components::GravityConfig gravity;                ///< Up over the sequence when not given.
   KeyframeConfig keyframes;                         ///< Which frames the runtime processes.
+  MapConfig map;  ///< The building map over the sequence (strux map; building_map.hpp).
 
   /// Validates every section; throws std::invalid_argument naming the bad field.
   void Validate() const {
@@ -52,6 +54,7 @@ struct PipelineConfig {
     free_top_memory.Validate();
     gravity.Validate();
     keyframes.Validate();
+    map.Validate();
   }
   template <class Self, class V>
   static void VisitFields(Self& self, V& v) {
@@ -65,6 +68,7 @@ struct PipelineConfig {
     v("free_top_memory", self.free_top_memory);
     v("gravity", self.gravity);
     v("keyframes", self.keyframes);
+    v("map", self.map);
   }
 };
 

@@ -1,9 +1,15 @@
 # The apps' shared units (strux::apps) tested directly, on in-memory data (fake_dataset.hpp),
-# and the built `strux` executable run as a process on fixture sequences (cmd_detect_test.cpp).
+# and the built `strux` executable run as a process on fixture sequences (cmd_detect_test.cpp;
+# cmd_map_test.cpp: `strux map` and `strux eval map` on a strux synth sequence it renders).
 if(TARGET strux)
-  strux_add_test(NAME apps_tests
-                 SOURCES cmd_detect_test.cpp option_parsing_test.cpp config_loading_test.cpp
-                         segmenter_factory_test.cpp detect_io_test.cpp components_run_test.cpp
-                 LIBS strux::apps strux::io)
+  set(STRUX_APPS_TEST_SOURCES
+      cmd_detect_test.cpp option_parsing_test.cpp config_loading_test.cpp
+      segmenter_factory_test.cpp detect_io_test.cpp components_run_test.cpp)
+  set(STRUX_APPS_TEST_LIBS strux::apps strux::io)
+  if(TARGET strux::synth_io)
+    list(APPEND STRUX_APPS_TEST_SOURCES cmd_map_test.cpp)
+    list(APPEND STRUX_APPS_TEST_LIBS strux::synth_io)
+  endif()
+  strux_add_test(NAME apps_tests SOURCES ${STRUX_APPS_TEST_SOURCES} LIBS ${STRUX_APPS_TEST_LIBS})
   add_dependencies(apps_tests strux)
 endif()

@@ -12,7 +12,9 @@
 
 #include "io/dataset.hpp"
 #include "io/image_io.hpp"
+#include "io/scene_graph_io.hpp"
 #include "io/trajectory.hpp"
+#include "tests/apps/run_strux.hpp"
 #include "tests/common/analytic_scene.hpp"
 #include "tests/io/fixtures.hpp"
 
@@ -20,6 +22,9 @@ namespace strux {
 namespace {
 
 namespace fs = std::filesystem;
+using strux::testing::RunResult;
+using strux::testing::RunStrux;
+using strux::testing::Slurp;
 using strux::testing::Stamp;
 using strux::testing::TempDir;
 using strux::testing::WriteText;
@@ -59,32 +64,6 @@ std::string WriteRoomSequence(const TempDir& tmp) {
   WriteText(dir + "/rgb.txt", rgb_txt);
   io::WriteTumTrajectory(dir + "/groundtruth.txt", gt);
   return dir;
-}
-
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-/// Runs `strux ARGS` with stdout/stderr captured to files (so stderr is not a terminal).
-RunResult RunStrux(const TempDir& tmp, const std::string& args) {
-  const std::string out = tmp.str() + "/stdout.txt", err = tmp.str() + "/stderr.txt";
-  const std::string cmd = std::string("'") + STRUX_BINARY_DIR + "/bin/strux' " + args + " >'" +
-                          out + "' 2>'" + err + "' </dev/null";
-  const int status = std::system(cmd.c_str());
-  RunResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = Slurp(out);
-  r.err = Slurp(err);
-  return r;
 }
 
 std::vector<nlohmann::json> ReadJsonl(const std::string& path) {
@@ -325,6 +304,42 @@ TEST(DemoCommand, RunsTheWholePipelineAndScoresIt) {
   char recall[16];
   std::snprintf(recall, sizeof(recall), "%.3f", rec);
   EXPECT_NE(e.out.find(recall), std::string::npos) << recall << "\n" << e.out;
+  // It mapped the same frames as `strux map` does: the scene graph and its exports are in
+  // OUT/map, the summary gives the map against the ground truth and the viewer's path, and
+  // `strux eval map` on OUT/map agrees with it.
+  for (const char* f :
+       {"scene_graph.json", "scene_graph.graphml", "map.ply", "viewer.html", "components.jsonl"})
+    EXPECT_TRUE(fs::exists(keep + "/map/" + f)) << f;
+  EXPECT_NE(r.out.find("8 frames mapped"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(keep + "/map/viewer.html"), std::string::npos) << r.out;
+  const io::SceneGraphFile g = io::ReadSceneGraphJson(keep + "/map/scene_graph.json");
+  EXPECT_FALSE(g.components.empty());
+  const auto map_at = r.out.find("  components: ");
+  ASSERT_NE(map_at, std::string::npos) << r.out;
+  int comps = -1;
+  ASSERT_EQ(std::sscanf(r.out.c_str() + map_at, " components: %d", &comps), 1);
+  EXPECT_EQ(comps, static_cast<int>(g.components.size()));
+  const auto prf = r.out.find("P ", map_at);
+  ASSERT_NE(prf, std::string::npos);
+  double mp = -1, mr = -1, mf = -1;
+  ASSERT_EQ(std::sscanf(r.out.c_str() + prf, "P %lf R %lf F1 %lf", &mp, &mr, &mf), 3)
+      << r.out.substr(map_at);
+  EXPECT_GT(mr, 0.0) << r.out;
+  EXPECT_NE(r.out.find("  spaces: "), std::string::npos) << r.out;
+  const RunResult em = RunStrux(tmp, "eval map --gt " + keep + " --pred " + keep + "/map");
+  ASSERT_EQ(em.exit_code, 0) << em.err;
+  char map_prf[64];
+  std::snprintf(map_prf, sizeof(map_prf), "%6.3f %6.3f %6.3f", mp, mr, mf);
+  EXPECT_NE(em.out.find(map_prf), std::string::npos) << map_prf << "\n" << em.out;
+}
+
+TEST(DemoCommand, WithoutOutTheViewerIsNotPromised) {
+  TempDir tmp{"apps"};
+  const RunResult r = RunStrux(tmp, "demo --frames 3 --no-per-frame");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("3 frames mapped"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--keep or --out"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("kept in"), std::string::npos) << r.out;
 }
 
 TEST(SynthCommand, TumReaderTakesTheIntrinsicsItWrites) {

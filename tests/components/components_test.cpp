@@ -426,6 +426,32 @@ TEST(EstimateUp, FromFloorOrFromTwoWalls) {
 }
 
 /// The size check is metric (plane extent), so it does not depend on the image resolution.
+TEST(StructuralValidator, RejectsPlanesSeenEdgeOn) {
+  // A vertical plane through the camera centre's neighbourhood (d = 5 cm) whose points lie 3 m
+  // ahead: the fan of flying pixels along a depth edge. Next to it a wall seen at 60 deg.
+  DetectedPlane fan = MakePlane({1, 0, 0}, 0.05);
+  fan.centroid_cam = Eigen::Vector3d(-0.05, 0.0, 3.0);
+  DetectedPlane oblique =
+      MakePlane(Eigen::Vector3d(std::sin(M_PI / 3), 0, -std::cos(M_PI / 3)), 1.5);
+  oblique.centroid_cam = -1.5 * oblique.plane_cam.normal;  // the foot point: seen head-on ...
+  oblique.centroid_cam += Eigen::Vector3d(std::cos(M_PI / 3), 0, std::sin(M_PI / 3)) * 2.0;
+  const std::vector<DetectedPlane> planes = {fan, oblique};
+  const std::vector<Candidate> cands = {{0, SemanticClass::kWall, 0, 1.0},
+                                        {1, SemanticClass::kWall, 1, 1.0}};
+  EXPECT_TRUE(IsEdgeOn(fan, 80.0));
+  EXPECT_FALSE(IsEdgeOn(oblique, 80.0));
+  EXPECT_FALSE(IsEdgeOn(fan, 90.0));  // 90 = off
+  const auto res =
+      StructuralValidator(ValidationConfig{}).Validate(planes, cands, UprightContext());
+  ASSERT_EQ(res.components.size(), 1u);
+  EXPECT_EQ(res.components[0].plane_index, 1);
+  ASSERT_EQ(res.rejected.size(), 1u);
+  EXPECT_EQ(res.rejected[0].reason, RejectReason::kEdgeOn);
+  ValidationConfig bad;
+  bad.max_view_angle_deg = 0.0;
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+}
+
 TEST(StructuralValidator, MinAreaRejectsSmallPlanes) {
   std::vector<DetectedPlane> planes = {MakePlane({0, 0, -1}, 3.0), MakePlane({1, 0, -1}, 2.0)};
   planes[0].extent_m = {2.0, 1.5};  // 3 m^2

@@ -1,4 +1,4 @@
 if(TARGET strux::eval)
-  strux_add_test(NAME eval_tests SOURCES frame_eval_test.cpp floor_eval_test.cpp
+  strux_add_test(NAME eval_tests SOURCES frame_eval_test.cpp floor_eval_test.cpp map_eval_test.cpp
                  LIBS strux::eval strux::synth_io strux::io)
 endif()

@@ -86,3 +86,23 @@ TEST(DetectedPlaneFromStats, FillsExtent) {
 
 }  // namespace
 }  // namespace strux
+
+namespace strux {
+namespace {
+TEST(PlaneStats, TransformedEqualsSumsOfTransformedPoints) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(1.5, -2.0, 0.3);
+  PlaneStats a, b;
+  for (int i = 0; i < 20; ++i) {
+    const Eigen::Vector3d p(0.1 * i, std::sin(i), 2.0 + 0.05 * i * i);
+    a.Add(p, 1.0 + 0.1 * i);
+    b.Add(T * p, 1.0 + 0.1 * i);
+  }
+  const PlaneStats t = a.Transformed(T);
+  EXPECT_NEAR(t.count, b.count, 1e-12);
+  EXPECT_LT((t.sum - b.sum).norm(), 1e-9);
+  EXPECT_LT((t.sum_outer - b.sum_outer).norm(), 1e-8);
+}
+}  // namespace
+}  // namespace strux

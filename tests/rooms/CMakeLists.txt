@@ -1,0 +1,1 @@
+strux_add_test(NAME rooms_tests SOURCES room_detection_test.cpp LIBS strux::rooms)
