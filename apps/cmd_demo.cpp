@@ -192,6 +192,35 @@ void RunDemoMap(const io::Dataset& dataset, const std::vector<size_t>& frames,
   }
 }
 
+/// Prints the per-frame part of the demo: components kept and rejected, frame-level P / R / F1
+/// (as strux eval frames) and the median stage times.
+void PrintDetectSummary(const ComponentsRunSummary& run, const ScoringSink& scoring,
+                        const eval::SequenceResult& seq, const eval::FrameEvalConfig& ecfg) {
+  std::printf(
+      "\nsummary: %zu frames; %zu geometric planes -> %zu components kept (%zu walls, %zu "
+      "floors), %zu rejected\n",
+      run.frames, scoring.planes, scoring.kept, run.walls, run.floors, scoring.rejected);
+  std::string reasons;
+  for (const auto& [k, n] : scoring.reasons)
+    reasons += (reasons.empty() ? "" : ", ") + k + " " + std::to_string(n);
+  std::printf("  rejected by reason: %s\n", reasons.empty() ? "none" : reasons.c_str());
+  std::printf(
+      "components vs ground truth (frame level, as strux eval frames: normal within %.0f deg, "
+      "offset within %.0f cm, coverage >= %.0f%%, >= %d px):\n",
+      ecfg.angle_tol_deg, 100 * ecfg.offset_tol_m, 100 * ecfg.min_coverage,
+      ecfg.min_visible_pixels);
+  PrintPrf("walls",
+           scoring.per_class.count("wall") ? scoring.per_class.at("wall") : eval::Counts{});
+  PrintPrf("floors",
+           scoring.per_class.count("floor") ? scoring.per_class.at("floor") : eval::Counts{});
+  PrintPrf("total", seq.counts);
+  std::printf(
+      "median ms/frame: detect %.2f, segmenter %.2f, semantic %.2f, fusion %.2f, validation "
+      "%.2f; pipeline %.2f (without segmenter)\n",
+      MedianOf(scoring.detect_ms), MedianOf(scoring.segment_ms), MedianOf(scoring.semantic_ms),
+      MedianOf(scoring.fusion_ms), MedianOf(scoring.validation_ms), MedianOf(scoring.pipeline_ms));
+}
+
 void RunDemo(const DemoOptions& o) {
   // Frame buffers are allocated and freed at frame rate: keep them on the heap instead of
   // mmap/munmap, whose page faults cost more than the ray casting itself (notably in VMs).
@@ -261,27 +290,7 @@ void RunDemo(const DemoOptions& o) {
 
   // 3. Summary. The totals are recomputed from the written files by `strux eval frames`' code.
   const eval::SequenceResult seq = eval::EvaluateSynthSequence(dir, pred_dir, ecfg);
-  std::printf(
-      "\nsummary: %zu frames; %zu geometric planes -> %zu components kept (%zu walls, %zu "
-      "floors), %zu rejected\n",
-      run.frames, scoring.planes, scoring.kept, run.walls, run.floors, scoring.rejected);
-  std::string reasons;
-  for (const auto& [k, n] : scoring.reasons)
-    reasons += (reasons.empty() ? "" : ", ") + k + " " + std::to_string(n);
-  std::printf("  rejected by reason: %s\n", reasons.empty() ? "none" : reasons.c_str());
-  std::printf(
-      "components vs ground truth (frame level, as strux eval frames: normal within %.0f deg, "
-      "offset within %.0f cm, coverage >= %.0f%%, >= %d px):\n",
-      ecfg.angle_tol_deg, 100 * ecfg.offset_tol_m, 100 * ecfg.min_coverage,
-      ecfg.min_visible_pixels);
-  PrintPrf("walls", scoring.per_class["wall"]);
-  PrintPrf("floors", scoring.per_class["floor"]);
-  PrintPrf("total", seq.counts);
-  std::printf(
-      "median ms/frame: detect %.2f, segmenter %.2f, semantic %.2f, fusion %.2f, validation "
-      "%.2f; pipeline %.2f (without segmenter)\n",
-      MedianOf(scoring.detect_ms), MedianOf(scoring.segment_ms), MedianOf(scoring.semantic_ms),
-      MedianOf(scoring.fusion_ms), MedianOf(scoring.validation_ms), MedianOf(scoring.pipeline_ms));
+  PrintDetectSummary(run, scoring, seq, ecfg);
   if (scoring.kept == 0) {
     if (!cleanup.active) std::printf("sequence and strux detect output kept in %s\n", dir.c_str());
     throw std::runtime_error("strux demo: the pipeline found no wall or floor component");

@@ -338,29 +338,11 @@ void WriteSceneGraphJson(const SceneGraph& graph, const std::string& path) {
   WriteFileAtomically(path, SceneGraphJson(graph).dump(1) + "\n");
 }
 
-SceneGraphFile ReadSceneGraphJson(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "missing or unreadable scene graph (scene_graph.json)");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path, std::string("not valid JSON: ") + e.what());
-  }
-  const Field root{doc, "", path};
-  if (!doc.is_object()) root.Fail("expected a JSON object");
-  if (root["format"].String() != "strux-scene-graph") {
-    Field{doc["format"], "format", path}.Fail("expected \"strux-scene-graph\"");
-  }
-  if (root["version"].Int() != kSceneGraphJsonVersion) {
-    Field{doc["version"], "version", path}.Fail("unsupported version (expected " +
-                                                std::to_string(kSceneGraphJsonVersion) + ")");
-  }
-  SceneGraphFile f;
-  f.up_world = root["up_world"].Vector3();
+namespace {
 
+/// Reads "components" into `f`. Adds the node names to `nodes`.
+void ReadComponents(const Field& root, SceneGraphFile& f, std::set<std::string>& nodes) {
   const Field comps = root["components"];
-  std::set<std::string> nodes;
   for (size_t i = 0, n = comps.ArraySize(); i < n; ++i) {
     const Field jc = comps.At(i);
     SceneGraphComponent c;
@@ -386,6 +368,10 @@ SceneGraphFile ReadSceneGraphJson(const std::string& path) {
     if (!nodes.insert(NodeName(NodeKind::kComponent, c.id)).second) jc["id"].Fail("duplicate id");
     f.components.push_back(std::move(c));
   }
+}
+
+/// Reads "rooms" into `f`. Adds the node names to `nodes`.
+void ReadRooms(const Field& root, SceneGraphFile& f, std::set<std::string>& nodes) {
   const Field rooms = root["rooms"];
   for (size_t i = 0, n = rooms.ArraySize(); i < n; ++i) {
     const Field jr = rooms.At(i);
@@ -399,6 +385,10 @@ SceneGraphFile ReadSceneGraphJson(const std::string& path) {
     if (!nodes.insert(NodeName(NodeKind::kRoom, r.id)).second) jr["id"].Fail("duplicate id");
     f.rooms.push_back(std::move(r));
   }
+}
+
+/// Reads "doors" into `f`. Adds the node names to `nodes`.
+void ReadDoors(const Field& root, SceneGraphFile& f, std::set<std::string>& nodes) {
   const Field doors = root["doors"];
   for (size_t i = 0, n = doors.ArraySize(); i < n; ++i) {
     const Field jd = doors.At(i);
@@ -411,6 +401,10 @@ SceneGraphFile ReadSceneGraphJson(const std::string& path) {
     if (!nodes.insert(NodeName(NodeKind::kDoor, d.id)).second) jd["id"].Fail("duplicate id");
     f.doors.push_back(std::move(d));
   }
+}
+
+/// Reads "keyframes" into `f`. Adds the node names to `nodes`.
+void ReadKeyframes(const Field& root, SceneGraphFile& f, std::set<std::string>& nodes) {
   const Field kfs = root["keyframes"];
   for (size_t i = 0, n = kfs.ArraySize(); i < n; ++i) {
     const Field jk = kfs.At(i);
@@ -426,6 +420,10 @@ SceneGraphFile ReadSceneGraphJson(const std::string& path) {
     nodes.insert(NodeName(NodeKind::kKeyframe, static_cast<int>(i)));
     f.keyframes.push_back(k);
   }
+}
+
+/// Reads "storeys" into `f`. Adds the node names to `nodes`.
+void ReadStoreys(const Field& root, SceneGraphFile& f, std::set<std::string>& nodes) {
   const Field storeys = root["storeys"];
   for (size_t i = 0, n = storeys.ArraySize(); i < n; ++i) {
     const Field js = storeys.At(i);
@@ -437,6 +435,10 @@ SceneGraphFile ReadSceneGraphJson(const std::string& path) {
     if (!nodes.insert(NodeName(NodeKind::kStorey, s.id)).second) js["id"].Fail("duplicate id");
     f.storeys.push_back(std::move(s));
   }
+}
+
+/// Reads "edges" into `f`; every end must be one of `nodes`.
+void ReadEdges(const Field& root, SceneGraphFile& f, const std::set<std::string>& nodes) {
   const Field edges = root["edges"];
   for (size_t i = 0, n = edges.ArraySize(); i < n; ++i) {
     const Field je = edges.At(i);
@@ -449,6 +451,38 @@ SceneGraphFile ReadSceneGraphJson(const std::string& path) {
     if (e.type == EdgeType::kAdjacentTo) e.door_id = je["door"].Int(-1);
     f.edges.push_back(std::move(e));
   }
+}
+
+}  // namespace
+
+SceneGraphFile ReadSceneGraphJson(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "missing or unreadable scene graph (scene_graph.json)");
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, std::string("not valid JSON: ") + e.what());
+  }
+  const Field root{doc, "", path};
+  if (!doc.is_object()) root.Fail("expected a JSON object");
+  if (root["format"].String() != "strux-scene-graph") {
+    Field{doc["format"], "format", path}.Fail("expected \"strux-scene-graph\"");
+  }
+  if (root["version"].Int() != kSceneGraphJsonVersion) {
+    Field{doc["version"], "version", path}.Fail("unsupported version (expected " +
+                                                std::to_string(kSceneGraphJsonVersion) + ")");
+  }
+  SceneGraphFile f;
+  f.up_world = root["up_world"].Vector3();
+
+  std::set<std::string> nodes;
+  ReadComponents(root, f, nodes);
+  ReadRooms(root, f, nodes);
+  ReadDoors(root, f, nodes);
+  ReadKeyframes(root, f, nodes);
+  ReadStoreys(root, f, nodes);
+  ReadEdges(root, f, nodes);
   return f;
 }
 
