@@ -12,6 +12,7 @@
 #include "io/dataset.hpp"
 #include "io/errors.hpp"
 #include "io/scene_graph_io.hpp"
+#include "io/trajectory.hpp"
 #include "synth/ground_truth.hpp"
 #include "synth/ground_truth_io.hpp"
 
@@ -220,18 +221,11 @@ MapSequenceResult EvaluateMapSequence(const std::string& gt_dir, const std::stri
     comps.push_back({c.id, ToString(c.label), c.plane_world, c.centroid_world});
   res.map_components = static_cast<int>(comps.size());
   res.components = MatchComponents(units, comps, config);
-  // Spaces: the ground-truth trajectory says which were walked in.
+  // Spaces: the ground-truth trajectory says which were walked in (read directly: no images).
   std::vector<Eigen::Vector2d> camera_xy;
-  {
-    io::DatasetOptions dopt;
-    dopt.load_color = false;
-    dopt.check_depth = false;
-    dopt.check_depth = false;  // frames without depth (a glass wall) still count
-    const auto dataset = io::OpenDataset("tum:" + gt_dir, dopt);
-    for (size_t i = 0; i < dataset->size(); ++i) {
-      const auto pose = dataset->Read(i).T_world_camera;
-      if (pose) camera_xy.push_back(pose->translation().head<2>());
-    }
+  for (const io::StampedPose& p :
+       io::ReadTumTrajectory((fs::path(gt_dir) / "groundtruth.txt").string()).samples) {
+    if (p.finite) camera_xy.push_back(p.t_world_camera.head<2>());
   }
   const std::vector<GtSpace> spaces = Spaces(scene, camera_xy);
   std::vector<MapSpaceView> pred_spaces;

@@ -189,16 +189,13 @@ void SceneGraphConfig::Validate() const {
   }
 }
 
-SceneGraph BuildSceneGraph(std::vector<mapping::MapComponent> components, mapping::Layout layout,
-                           std::vector<mapping::Keyframe> keyframes,
-                           const Eigen::Vector3d& up_world, const SceneGraphConfig& config) {
-  config.Validate();
-  if (!(up_world.norm() > 0.0)) throw std::invalid_argument("BuildSceneGraph: zero up_world");
-  SceneGraph g;
-  g.up_world = up_world.normalized();
-  g.keyframes = std::move(keyframes);
+namespace {
 
-  const std::set<int> rejected(layout.rejected_wall_ids.begin(), layout.rejected_wall_ids.end());
+/// Step 1: the reliable wall and floor components, not rejected by the layout, ascending ids,
+/// with their keyframe indices kept in range, sorted and unique.
+void KeepReliableComponents(std::vector<MapComponent> components,
+                            const std::vector<int>& rejected_wall_ids, SceneGraph& g) {
+  const std::set<int> rejected(rejected_wall_ids.begin(), rejected_wall_ids.end());
   for (auto& c : components) {
     const bool building = c.label == SemanticClass::kWall || c.label == SemanticClass::kFloor;
     if (!c.valid || !building || rejected.count(c.id)) continue;
@@ -213,6 +210,11 @@ SceneGraph BuildSceneGraph(std::vector<mapping::MapComponent> components, mappin
   }
   std::stable_sort(g.components.begin(), g.components.end(),
                    [](const MapComponent& a, const MapComponent& b) { return a.id < b.id; });
+}
+
+/// Step 2: the rooms and doors of `layout`, their references to components and spaces that are
+/// not in the graph dropped.
+void AddSpaces(mapping::Layout layout, SceneGraph& g) {
   std::map<int, SemanticClass> label_of;
   for (const auto& c : g.components) label_of[c.id] = c.label;
   const auto is = [&](int id, SemanticClass label) {
@@ -244,10 +246,11 @@ SceneGraph BuildSceneGraph(std::vector<mapping::MapComponent> components, mappin
     }
     d.space_ids = std::move(spaces);
   }
+}
 
-  BuildStoreys(g, config);
-
-  // Edges bottom-up, each group in the order of its source list (deterministic output).
+/// Step 4: observed_in, bounds, adjacent_to and storey contains edges, bottom-up, each group in
+/// the order of its source list (deterministic output).
+void AddLayerEdges(SceneGraph& g) {
   for (const auto& c : g.components) {
     for (const int k : c.keyframes) {
       g.edges.push_back({NodeName(NodeKind::kComponent, c.id), NodeName(NodeKind::kKeyframe, k),
@@ -275,6 +278,22 @@ SceneGraph BuildSceneGraph(std::vector<mapping::MapComponent> components, mappin
                          EdgeType::kContains, -1});
     }
   }
+}
+
+}  // namespace
+
+SceneGraph BuildSceneGraph(std::vector<mapping::MapComponent> components, mapping::Layout layout,
+                           std::vector<mapping::Keyframe> keyframes,
+                           const Eigen::Vector3d& up_world, const SceneGraphConfig& config) {
+  config.Validate();
+  if (!(up_world.norm() > 0.0)) throw std::invalid_argument("BuildSceneGraph: zero up_world");
+  SceneGraph g;
+  g.up_world = up_world.normalized();
+  g.keyframes = std::move(keyframes);
+  KeepReliableComponents(std::move(components), layout.rejected_wall_ids, g);
+  AddSpaces(std::move(layout), g);
+  BuildStoreys(g, config);  // step 3
+  AddLayerEdges(g);
   AddKeyframeContainment(g, config);
   return g;
 }

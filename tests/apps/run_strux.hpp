@@ -5,8 +5,6 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "tests/io/fixtures.hpp"
@@ -19,14 +17,6 @@ struct RunResult {
   std::string out;     ///< stdout.
   std::string err;     ///< stderr.
 };
-
-/// The whole text file at `path` ("" when missing).
-inline std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 /// Runs `strux ARGS` with stdout/stderr captured to files in `tmp` (so stderr is not a
 /// terminal) and stdin from /dev/null.

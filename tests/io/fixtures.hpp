@@ -13,6 +13,7 @@
 #include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,14 @@ class TempDir {
  private:
   fs::path path_;
 };
+
+/// The whole file at `path` ("" when missing).
+inline std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 inline void WriteText(const std::string& path, const std::string& text) {
   fs::create_directories(fs::path(path).parent_path());

@@ -22,15 +22,9 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 using scene_graph::SceneGraph;
+using strux::testing::Slurp;
 using strux::testing::TempDir;
 using strux::testing::TwoSpacesMap;
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::vector<std::string> Keys(const json& j) {
   std::vector<std::string> keys;
@@ -113,7 +107,7 @@ TEST(SceneGraphJson, HasEveryDocumentedField) {
   const std::string path = tmp.str() + "/out/scene_graph.json";
   WriteSceneGraphJson(g, path);
   EXPECT_FALSE(fs::exists(path + ".partial"));
-  const json j = json::parse(ReadAll(path));
+  const json j = json::parse(Slurp(path));
   EXPECT_EQ(Keys(j), (std::vector<std::string>{"format", "version", "up_world", "components",
                                                "rooms", "doors", "keyframes", "storeys", "edges"}));
   EXPECT_EQ(j["format"], "strux-scene-graph");
@@ -207,7 +201,7 @@ TEST(SceneGraphJson, EmptyMapIsAnEmptyValidGraph) {
   const SceneGraph g = scene_graph::BuildSceneGraph({}, {}, {}, Eigen::Vector3d::UnitZ());
   const std::string path = tmp.str() + "/scene_graph.json";
   WriteSceneGraphJson(g, path);
-  const json j = json::parse(ReadAll(path));
+  const json j = json::parse(Slurp(path));
   for (const char* k : {"components", "rooms", "doors", "keyframes", "storeys", "edges"}) {
     EXPECT_TRUE(j[k].is_array() && j[k].empty()) << k;
   }
@@ -289,7 +283,7 @@ std::string RunPython(const TempDir& tmp, const std::string& script, const std::
   strux::testing::WriteText(py, script);
   const std::string cmd = "python3 '" + py + "' '" + file + "' >'" + out + "' 2>&1";
   const int rc = std::system(cmd.c_str());
-  const std::string text = ReadAll(out);
+  const std::string text = Slurp(out);
   EXPECT_EQ(rc, 0) << text;
   return text;
 }

@@ -25,15 +25,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using scene_graph::SceneGraph;
+using strux::testing::Slurp;
 using strux::testing::TempDir;
 using strux::testing::TwoSpacesMap;
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 size_t Occurrences(const std::string& text, const std::string& what) {
   size_t n = 0;
@@ -65,7 +59,7 @@ TEST(ViewerHtml, IsSelfContained) {
   EXPECT_NE(page.find("lab \\u003c/script>\\u003cb>x\\u003c/b>"), std::string::npos);
   // three.js and OrbitControls byte for byte (the build embeds them in chunks).
   for (const char* path : {STRUX_THREE_MIN_JS, STRUX_ORBIT_CONTROLS_JS}) {
-    const std::string js = ReadAll(path);
+    const std::string js = Slurp(path);
     ASSERT_FALSE(js.empty()) << path;
     EXPECT_NE(page.find(js), std::string::npos) << path;
   }
@@ -126,8 +120,8 @@ TEST(ViewerHtml, RendersInHeadlessChromium) {
 
   const std::string dom_path = tmp.str() + "/dom.html";
   ASSERT_EQ(RunChromium(chromium, tmp, "--dump-dom", url, dom_path), 0)
-      << ReadAll(tmp.str() + "/chromium.log");
-  const std::string dom = ReadAll(dom_path);
+      << Slurp(tmp.str() + "/chromium.log");
+  const std::string dom = Slurp(dom_path);
   EXPECT_NE(dom.find(std::string("<title>") + kViewerRenderedTitle + "</title>"), std::string::npos)
       << "page did not render: " << ElementText(dom, "strux-error");
   const std::string counts_text = ElementText(dom, kViewerCountsElementId);
@@ -146,7 +140,7 @@ TEST(ViewerHtml, RendersInHeadlessChromium) {
   fs::remove(png);
   ASSERT_EQ(RunChromium(chromium, tmp, "--screenshot='" + png + "'", url, tmp.str() + "/shot.out"),
             0)
-      << ReadAll(tmp.str() + "/chromium.log");
+      << Slurp(tmp.str() + "/chromium.log");
   const cv::Mat bgr = cv::imread(png, cv::IMREAD_COLOR);
   ASSERT_FALSE(bgr.empty()) << png;
   EXPECT_EQ(bgr.cols, 800);
@@ -193,8 +187,8 @@ TEST(ViewerHtml, ClickOnANodeShowsItsDetails) {
   strux::testing::WriteText(html, page);
   const std::string dom_path = tmp.str() + "/dom.html";
   ASSERT_EQ(RunChromium(chromium, tmp, "--dump-dom", "file://" + html, dom_path), 0)
-      << ReadAll(tmp.str() + "/chromium.log");
-  const std::string text = ElementText(ReadAll(dom_path), "strux-info-text");
+      << Slurp(tmp.str() + "/chromium.log");
+  const std::string text = ElementText(Slurp(dom_path), "strux-info-text");
   EXPECT_EQ(text.rfind("component 1\nlabel: wall\nobservations: 12\n", 0), 0u) << text;
 }
 
