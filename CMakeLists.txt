@@ -8,6 +8,7 @@ endif()
 
 option(STRUX_BUILD_APPS "Build the strux command-line tool" ON)
 option(STRUX_WITH_ONNX "Build the ONNX segmentation backend (OpenCV dnn)" ON)
+option(STRUX_WITH_SLAM "Build the RGB-D keyframe SLAM (strux slam; needs Ceres)" ON)
 option(STRUX_BUILD_BENCH "Build strux-bench with the Open3D / PCL / OpenCV peers" OFF)
 option(BUILD_TESTING "Build the tests" ON)
 
@@ -26,6 +27,9 @@ include(StruxWarnings)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+if(STRUX_WITH_SLAM)
+  find_package(Ceres 2 REQUIRED)
+endif()
 
 # The core library, in dependency order (each layer only uses the ones above it).
 add_subdirectory(strux)
@@ -36,6 +40,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 add_subdirectory(io)
 add_subdirectory(backends/labels)
+if(STRUX_WITH_SLAM)
+  add_subdirectory(backends/orb)
+endif()
 if(STRUX_WITH_ONNX)
   find_package(OpenCV 4 REQUIRED COMPONENTS dnn)
   add_subdirectory(backends/onnx)

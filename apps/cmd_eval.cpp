@@ -2,8 +2,11 @@
 /// precision / recall / F1 of the building components of `strux detect --segmenter ...` against a
 /// strux synth sequence, as in the paper's Table III. `strux eval floor --dataset SPEC --pred OUT`:
 /// per frame, is the reference floor among the planes / floor components of a run.
+/// `strux eval ate --gt GT --est trajectory.txt`: ATE / RPE / tracked share of a SLAM trajectory
+/// against a TUM trajectory or a 7-Scenes pose folder (eval/trajectory_eval.hpp).
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +20,10 @@
 #ifdef STRUX_HAS_EVAL
 #include "eval/floor_eval.hpp"
 #include "eval/synth_eval.hpp"
+#include "eval/trajectory_eval.hpp"
+#include "eval/trajectory_plot.hpp"
+#include "io/scene_graph_io.hpp"  // WriteFileAtomically
+#include "io/trajectory.hpp"
 #endif
 #include "eval/map_eval.hpp"  // header-only config
 
@@ -59,6 +66,14 @@ struct FloorOptions {
 };
 
 #ifdef STRUX_HAS_EVAL
+struct AteOptions {
+  std::string gt;
+  std::string est;
+  std::string json;
+  std::string plot;
+  eval::TrajectoryEvalConfig config;
+};
+
 /// (gt, pred) pairs: given pairwise, or one folder of sequences each (GT/<name>/scene.json with
 /// PRED/<name>/components.jsonl).
 std::vector<std::pair<std::string, std::string>> Pairs(const std::vector<std::string>& gt,
@@ -135,6 +150,16 @@ void RunEvalFloor(const FloorOptions& o) {
     results.push_back(eval::EvaluateFloorSequence(o.dataset[i], o.pred[i], cfg));
   std::fputs(eval::FormatFloorTable(results, cfg).c_str(), stdout);
   if (!o.json.empty()) WriteText(o.json, eval::FormatFloorJson(results, cfg));
+}
+
+void RunEvalAte(const AteOptions& o) {
+  o.config.Validate();
+  const io::Trajectory gt = eval::ReadGroundTruthTrajectory(o.gt);
+  const io::Trajectory est = eval::ReadEstimatedTrajectory(o.est);
+  const eval::TrajectoryMetrics m = eval::EvaluateTrajectory(gt, est, o.config);
+  std::fputs(eval::FormatTrajectoryTable(m).c_str(), stdout);
+  if (!o.json.empty()) io::WriteFileAtomically(o.json, eval::TrajectoryMetricsJson(m));
+  if (!o.plot.empty()) eval::WriteTrajectoryPlot(gt, est, m, o.plot);
 }
 #endif
 
@@ -222,6 +247,53 @@ void RegisterEvalMap(CLI::App* sub) {
   });
 }
 
+/// Adds `strux eval ate`.
+void RegisterEvalAte(CLI::App* sub) {
+#ifdef STRUX_HAS_EVAL
+  auto o = std::make_shared<AteOptions>();
+  CLI::App* ate = sub->add_subcommand(
+      "ate",
+      "Trajectory error of a SLAM run (TUM evaluate_ate.py / evaluate_rpe.py): ATE after "
+      "Horn alignment, RPE per second, share of the ground truth tracked");
+  ate->add_option("--gt", o->gt,
+                  "Ground truth: TUM trajectory file, TUM folder (groundtruth.txt) or 7-Scenes "
+                  "folder (frame-N.pose.txt, N / 30 s)")
+      ->required();
+  ate->add_option(
+         "--est", o->est,
+         "Estimated trajectory, TUM format (or a strux slam --out folder: its trajectory.txt)")
+      ->required();
+  ate->add_option("--max-time-diff-s", o->config.max_time_diff_s,
+                  "Max timestamp difference of an associated pair, seconds")
+      ->capture_default_str();
+  ate->add_flag("--scale", o->config.with_scale,
+                "Also align the scale (sim(3), Umeyama); default SE(3)");
+  ate->add_option("--rpe-delta-s", o->config.rpe_delta_s, "RPE step, seconds")
+      ->capture_default_str();
+  ate->add_option("--json", o->json, "Also write the numbers as JSON");
+  ate->add_option("--plot", o->plot, "Top view of both trajectories: FILE.png or FILE.svg")
+      ->check(CLI::Validator(
+          [](std::string& path) -> std::string {
+            std::string lower = path;
+            for (char& ch : lower)
+              ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+            const auto ends = [&lower](const std::string& ext) {
+              return lower.size() >= ext.size() &&
+                     lower.compare(lower.size() - ext.size(), ext.size(), ext) == 0;
+            };
+            return ends(".png") || ends(".svg") ? "" : "the plot file must end in .png or .svg";
+          },
+          "FILE.png|FILE.svg"));
+  ate->callback([o]() { RunEvalAte(*o); });
+#else
+  CLI::App* ate = sub->add_subcommand("ate", "Trajectory error of a SLAM run (needs strux::eval)");
+  ate->allow_extras();
+  ate->callback([]() {
+    throw std::runtime_error("strux was built without strux::eval (needs strux::synth_io)");
+  });
+#endif
+}
+
 }  // namespace
 
 void RegisterEval(CLI::App& app) {
@@ -255,6 +327,7 @@ void RegisterEval(CLI::App& app) {
   });
   RegisterEvalFloor(sub);
   RegisterEvalMap(sub);
+  RegisterEvalAte(sub);
 }
 
 }  // namespace strux::apps

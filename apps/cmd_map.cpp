@@ -21,6 +21,9 @@
 #include "apps/segmenter_factory.hpp"
 #include "io/dataset.hpp"
 #include "io/posed_dataset.hpp"
+#ifdef STRUX_HAS_CMD_SLAM
+#include "apps/slam_run.hpp"
+#endif
 
 namespace strux::apps {
 namespace {
@@ -34,11 +37,41 @@ struct MapOptions {
   SegmenterOptions seg;
 };
 
+/// The pipeline sections of --config (a file made for `strux slam` may also hold slam: / orb:).
+pipeline::PipelineConfig PipelineConfigOf(const std::string& path) {
+#ifdef STRUX_HAS_CMD_SLAM
+  return LoadSlamConfigs(path).pipeline;
+#else
+  return LoadPipelineConfig(path);
+#endif
+}
+
+/// `--poses slam`: runs `strux slam` (without its own map) into `o.out_dir` and returns the
+/// trajectory it wrote.
+std::string SlamPoses(const MapOptions& o) {
+#ifdef STRUX_HAS_CMD_SLAM
+  const std::unique_ptr<io::Dataset> dataset =
+      io::OpenDataset(o.data.dataset, ReaderOptions(o.data, /*load_color=*/true));
+  SlamRunOptions run;
+  run.sync = o.seg.sync;
+  run.quiet = o.quiet;
+  const SlamRunSummary sum = RunSlam(*dataset, SelectFrames(o.data, dataset->size()),
+                                     LoadSlamConfigs(o.config_path), o.seg, run, o.out_dir);
+  if (!o.quiet) PrintSlamSummary(sum);
+  return sum.trajectory_path;
+#else
+  (void)o;
+  throw std::runtime_error("--poses slam: this strux was built without the SLAM (STRUX_WITH_SLAM)");
+#endif
+}
+
 void RunMapCommand(MapOptions o) {
   if (o.seg.segmenter.empty()) o.seg.segmenter = "none";  // geometry only unless asked
-  if (o.poses.empty()) throw std::runtime_error("--poses: expected 'gt' or a TUM trajectory file");
+  if (o.poses.empty())
+    throw std::runtime_error("--poses: expected 'gt', 'slam' or a TUM trajectory file");
+  if (o.poses == "slam") o.poses = SlamPoses(o);
   const io::DatasetOptions dopt = ReaderOptions(o.data, o.seg.segmenter == "onnx");
-  const pipeline::PipelineConfig cfg = LoadPipelineConfig(o.config_path);
+  const pipeline::PipelineConfig cfg = PipelineConfigOf(o.config_path);
   std::unique_ptr<io::Dataset> dataset = io::OpenDataset(o.data.dataset, dopt);
   if (o.poses != "gt") dataset = io::WithTrajectory(std::move(dataset), o.poses);
   const std::vector<size_t> selected = SelectFrames(o.data, dataset->size());
@@ -61,8 +94,9 @@ void RegisterMap(CLI::App& app) {
                   "YAML pipeline config (sections as for detect, plus map: with observations:, "
                   "components:, rooms:, scene_graph:; keys = field names)");
   sub->add_option("--poses", o->poses,
-                  "Camera poses: 'gt' (the dataset's ground truth) or a TUM trajectory file "
-                  "(timestamp tx ty tz qx qy qz qw, camera-to-world)");
+                  "Camera poses: 'gt' (the dataset's ground truth), 'slam' (estimated by strux "
+                  "slam, written to DIR/trajectory.txt) or a TUM trajectory file (timestamp tx "
+                  "ty tz qx qy qz qw, camera-to-world)");
   sub->add_flag("--quiet", o->quiet, "No progress bar and no summary (warnings still shown)");
   AddSegmenterOptions(sub, o->seg);
   sub->callback([o]() { RunMapCommand(*o); });

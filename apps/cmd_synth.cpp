@@ -3,6 +3,7 @@
 #include <malloc.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -28,8 +29,10 @@ struct SynthOptions {
   bool no_noise = false;
   bool quiet = false;
   std::string depth_bias = "none";
-  double hfov_deg = 0.0;                 // 0: not given
-  synth::DepthBiasConfig bias_override;  // fields set only when given (see ApplyCamera)
+  std::string image_noise = "none";
+  synth::ColorNoiseConfig color_override;  // fields set only when given (see ApplyColorNoise)
+  double hfov_deg = 0.0;                   // 0: not given
+  synth::DepthBiasConfig bias_override;    // fields set only when given (see ApplyCamera)
   synth::SynthConfig config;
 };
 
@@ -57,6 +60,16 @@ void ApplyCameraAndBias(const SynthOptions& o, const CLI::App& cmd, synth::Rende
   }
 }
 
+/// Colour noise from the options: the --image-noise preset with --motion-blur and
+/// --exposure-sigma over it.
+void ApplyColorNoise(const SynthOptions& o, const CLI::App& cmd, synth::RenderConfig& r) {
+  r.color_noise = synth::ColorNoiseFor(FromString<synth::ImageNoisePreset>(o.image_noise));
+  if (cmd.count("--motion-blur")) r.color_noise.blur_shutter = o.color_override.blur_shutter;
+  if (cmd.count("--exposure-sigma")) {
+    r.color_noise.exposure_sigma = o.color_override.exposure_sigma;
+  }
+}
+
 void RunSynth(const SynthOptions& o, const CLI::App& cmd) {
   // Frame buffers are allocated and freed at frame rate: keep them on the heap instead of
   // mmap/munmap, whose page faults cost more than the ray casting itself (notably in VMs).
@@ -79,6 +92,7 @@ void RunSynth(const SynthOptions& o, const CLI::App& cmd) {
   cfg.write_seg = !o.no_seg;
   if (o.no_noise) cfg.render.noise.enabled = false;
   ApplyCameraAndBias(o, cmd, cfg.render);
+  ApplyColorNoise(o, cmd, cfg.render);
   const auto progress = [&](size_t done, size_t total) {
     if (!o.quiet && (done % 30 == 0 || done == total)) {
       std::fprintf(stderr, "\rstrux synth: %zu/%zu frames", done, total);
@@ -92,6 +106,17 @@ void RunSynth(const SynthOptions& o, const CLI::App& cmd) {
       s.frames, desc.name.c_str(), static_cast<unsigned long long>(cfg.seed), s.dir.c_str(),
       s.scene.surfaces.size(), s.scene.components.size(), s.scene.rooms.size(), s.median_render_ms,
       s.total_s);
+  if (cfg.trajectory.laps > 0) {
+    const double walk_m = synth::RouteLengthM(s.trajectory);
+    const double mps = walk_m * cfg.trajectory.rate_hz / std::max<double>(1.0, s.frames - 1.0);
+    std::printf("walk: %d lap(s), %.1f m in %zu frames (mean %.2f m/s), ends at its start\n",
+                cfg.trajectory.laps, walk_m, s.frames, mps);
+    if (mps > 1.5) {
+      std::printf("note: faster than walking; --frames %.0f gives %.2f m/s\n",
+                  std::ceil(walk_m / cfg.trajectory.speed_mps * cfg.trajectory.rate_hz),
+                  cfg.trajectory.speed_mps);
+    }
+  }
   if (!s.drifted.T_world_camera.empty()) {
     const size_t last = s.drifted.T_world_camera.size() - 1;
     std::printf(
@@ -126,6 +151,28 @@ void AddTiltAndDriftOptions(CLI::App& cmd, synth::SynthConfig& config) {
                  "Pose drift: tilt error (about a horizontal axis) grows by up to X degrees per "
                  "metre walked (DIR/drifted/)")
       ->check(CLI::NonNegativeNumber);
+}
+
+/// --image-noise (and its --motion-blur / --exposure-sigma overrides) and --laps.
+void AddImageNoiseAndLapOptions(CLI::App& cmd, SynthOptions& o) {
+  cmd.add_option("--image-noise", o.image_noise,
+                 "Colour camera noise: none (default: outputs as before), realistic (sensor "
+                 "noise, auto-exposure drift, motion blur), strong")
+      ->check(CLI::IsMember({"none", "realistic", "strong"}))
+      ->capture_default_str();
+  cmd.add_option("--motion-blur", o.color_override.blur_shutter,
+                 "Motion blur: shutter time as a fraction of the frame interval, 0..1 "
+                 "(overrides --image-noise)")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd.add_option("--exposure-sigma", o.color_override.exposure_sigma,
+                 "Auto-exposure drift: amplitude of the log gain, e.g. 0.1 = +-10 % "
+                 "(overrides --image-noise)")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd.add_option("--laps", o.config.trajectory.laps,
+                 "Walk exactly N rounds of the route and end at the start; the speed is fitted "
+                 "to --frames (0 = repeat the route until the frames run out)")
+      ->check(CLI::Range(0, 100))
+      ->capture_default_str();
 }
 
 }  // namespace
@@ -172,6 +219,7 @@ void RegisterSynth(CLI::App& app) {
   cmd->add_option("--speed", opts->config.trajectory.speed_mps, "Walking speed, m/s")
       ->capture_default_str();
   AddTiltAndDriftOptions(*cmd, opts->config);
+  AddImageNoiseAndLapOptions(*cmd, *opts);
   cmd->add_option("--depth-bias", opts->depth_bias,
                   "Systematic depth error: none, kinect (a few cm at 4-5 m and toward the "
                   "corners), strong; the --bias-* options override its fields")

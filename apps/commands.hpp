@@ -12,5 +12,6 @@ void RegisterSynth(CLI::App& app);   ///< strux synth: render a synthetic sequen
 void RegisterDemo(CLI::App& app);    ///< strux demo: the whole pipeline on a built-in sample.
 void RegisterEval(CLI::App& app);    ///< strux eval: metrics against ground truth.
 void RegisterMap(CLI::App& app);     ///< strux map: the building map and its scene graph.
+void RegisterSlam(CLI::App& app);    ///< strux slam: RGB-D SLAM with building constraints.
 
 }  // namespace strux::apps

@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
 #ifdef STRUX_HAS_CMD_MAP
   strux::apps::RegisterMap(app);
 #endif
+#ifdef STRUX_HAS_CMD_SLAM
+  strux::apps::RegisterSlam(app);
+#endif
 #ifdef STRUX_HAS_CMD_EVAL
   strux::apps::RegisterEval(app);
 #endif

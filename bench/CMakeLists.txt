@@ -30,11 +30,13 @@ else()
   message(STATUS "strux-bench: strux::detection target not found, strux rows disabled")
 endif()
 
-# Open3D: PointCloud::SegmentPlane (OpenMP inside; limited to one thread at run time).
+# Open3D: PointCloud::SegmentPlane and ComputeRGBDOdometry (OpenMP inside; limited to one thread
+# at run time).
 find_package(Open3D QUIET)
 if(Open3D_FOUND AND TARGET Open3D::Open3D AND OpenMP_CXX_FOUND)
   message(STATUS "strux-bench: Open3D ${Open3D_VERSION} found, Open3D peer enabled")
   strux_bench_peer(open3d peer_open3d.cpp Open3D::Open3D OpenMP::OpenMP_CXX)
+  target_sources(strux_bench_open3d PRIVATE odometry_open3d.cpp)  # ComputeRGBDOdometry
   list(APPEND strux_bench_defs STRUX_BENCH_WITH_OPEN3D)
   list(APPEND strux_bench_peers strux_bench_open3d)
 else()
@@ -63,21 +65,22 @@ else()
   message(STATUS "strux-bench: PCL (libpcl-dev) not found, skipping the PCL peers")
 endif()
 
-# OpenCV contrib rgbd: cv::rgbd::RgbdPlane.
+# OpenCV contrib rgbd: cv::rgbd::RgbdPlane, and RgbdOdometry / ICPOdometry / RgbdICPOdometry.
 find_package(OpenCV 4 QUIET COMPONENTS rgbd)
 if(TARGET opencv_rgbd)
   message(STATUS "strux-bench: opencv_rgbd found, OpenCV RgbdPlane peer enabled")
-  strux_bench_peer(opencv peer_opencv.cpp opencv_core opencv_rgbd)
+  strux_bench_peer(opencv peer_opencv.cpp opencv_core opencv_imgproc opencv_rgbd)
+  target_sources(strux_bench_opencv PRIVATE odometry_opencv.cpp)  # rgbd::*Odometry
   list(APPEND strux_bench_defs STRUX_BENCH_WITH_OPENCV_RGBD)
   list(APPEND strux_bench_peers strux_bench_opencv)
 else()
   message(STATUS "strux-bench: opencv_rgbd (libopencv-contrib-dev) not found, skipping it")
 endif()
 
-add_executable(strux-bench main.cpp planes_bench.cpp)
+add_executable(strux-bench main.cpp planes_bench.cpp odometry_bench.cpp)
 target_include_directories(strux-bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(strux-bench PRIVATE ${strux_bench_peers} strux::geometry opencv_core
-                                          opencv_imgcodecs CLI11::CLI11
+target_link_libraries(strux-bench PRIVATE ${strux_bench_peers} strux::geometry strux::io
+                                          opencv_core opencv_imgcodecs CLI11::CLI11
                                           nlohmann_json::nlohmann_json)
 target_compile_definitions(strux-bench PRIVATE ${strux_bench_defs}
   STRUX_BENCH_DEFAULT_DATA="${STRUX_SHARED_DATA_DIR}/redkitchen-150-199")

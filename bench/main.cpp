@@ -1,12 +1,13 @@
 /// \file main.cpp
-/// strux-bench: benchmarks of strux against its peers. Subcommand `planes`
-/// (bench/planes_bench.hpp).
+/// strux-bench: benchmarks of strux against its peers. Subcommands `planes`
+/// (bench/planes_bench.hpp) and `odometry` (bench/odometry_bench.hpp).
 
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
 #include <sstream>
 
+#include "bench/odometry_bench.hpp"
 #include "bench/planes_bench.hpp"
 
 #ifndef STRUX_BENCH_DEFAULT_DATA
@@ -49,10 +50,24 @@ int main(int argc, char** argv) {
   planes->add_option("--json", opt.json_path, "Also write the rows to this JSON file");
   planes->add_option("--frames-csv", opt.frames_csv_path,
                      "Also write per-frame floor results of the real frames to this CSV file");
+  strux::bench::OdometryBenchOptions odometry_opt;
+  CLI::App* odometry = app.add_subcommand(
+      "odometry",
+      "Frame-to-frame RGB-D odometry of the peers (OpenCV rgbd, Open3D): TUM trajectories, "
+      "failures and ms per frame on one core");
+  strux::bench::AddOdometryOptions(odometry, &odometry_opt);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  }
+  if (odometry->parsed()) {
+    try {
+      return strux::bench::RunOdometryBench(odometry_opt);
+    } catch (const std::exception& e) {
+      std::cerr << "strux-bench odometry: " << e.what() << "\n";
+      return 1;
+    }
   }
   opt.peers.clear();
   std::stringstream ss(peers);

@@ -9,6 +9,7 @@
 #include <opencv2/rgbd.hpp>
 
 #include "bench/method.hpp"
+#include "bench/opencv_depth.hpp"
 
 namespace strux::bench {
 namespace {
@@ -19,15 +20,7 @@ class OpencvRgbdPlane final : public PlaneMethod {
   std::string Family() const override { return "opencv"; }
 
   void Run(const DepthImage& depth, const PinholeCamera& camera) override {
-    // rescaleDepth would keep 65535 as 65.5 m, so convert by hand: invalid -> NaN.
-    cv::Mat metres(depth.height(), depth.width(), CV_32F);
-    const float inv_scale = static_cast<float>(1.0 / depth.depth_scale);
-    const float nan = std::numeric_limits<float>::quiet_NaN();
-    float* out = metres.ptr<float>();
-    for (size_t i = 0; i < depth.raw.data.size(); ++i) {
-      const uint16_t r = depth.raw.data[i];
-      out[i] = DepthImage::IsValid(r) ? r * inv_scale : nan;
-    }
+    const cv::Mat metres = DepthMetres(depth);  // invalid -> NaN (not rescaleDepth)
     const cv::Matx33f K(static_cast<float>(camera.fx), 0.f, static_cast<float>(camera.cx), 0.f,
                         static_cast<float>(camera.fy), static_cast<float>(camera.cy), 0.f, 0.f,
                         1.f);

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "bench/method.hpp"
+#include "bench/timing.hpp"
 #include "tests/common/analytic_scene.hpp"
 #include "tests/common/redkitchen.hpp"
 
@@ -59,25 +60,6 @@ size_t FloorPixels(const RgbdFrame& frame, const Plane& floor_world) {
   return n;
 }
 
-double WallNow() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-double CpuNow() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-double Mean(const std::vector<double>& v) {
-  if (v.empty()) return std::nan("");
-  return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-}
 double StdDev(const std::vector<double>& v) {
   if (v.size() < 2) return std::nan("");
   const double m = Mean(v);
@@ -297,18 +279,6 @@ std::vector<MethodStats> RunAll(MethodList& methods, const std::vector<BenchFram
   }
   std::cerr << "\n";
   return stats;
-}
-
-std::string CpuModel() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("model name", 0) == 0) {
-      const auto colon = line.find(':');
-      if (colon != std::string::npos) return line.substr(colon + 2);
-    }
-  }
-  return "unknown CPU";
 }
 
 std::string Join(const std::vector<std::string>& v, const std::string& sep) {

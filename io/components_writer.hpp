@@ -7,6 +7,7 @@
 #include <string>
 
 #include "strux/geometry/image.hpp"
+#include "strux/pipeline/component_mask.hpp"
 #include "strux/pipeline/pipeline.hpp"
 
 namespace strux::io {
@@ -21,10 +22,8 @@ namespace strux::io {
 /// component's value - 1 in the frame's mask. time_ms: the pipeline without the segmenter.
 nlohmann::ordered_json ComponentsRecordJson(const pipeline::FrameResult& result);
 
-/// Component index + 1 per pixel (0 = no component): the union of the inlier pixels of each
-/// component's geometric planes, each inlier filling the inlier_stride_px square it was sampled
-/// from. Size result.width x result.height.
-Image<uint16_t> ComponentMask(const pipeline::FrameResult& result);
+/// The mask writer's raster (strux/pipeline/component_mask.hpp).
+using pipeline::ComponentMask;
 
 /// DIR/masks/<frame index, 6 digits>.png.
 std::string ComponentMaskPath(const std::string& out_dir, size_t frame_index);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "io/image_io.hpp"
+#include "io/seven_scenes_poses.hpp"
 #include "io/trajectory.hpp"
 
 namespace strux::io {
@@ -52,7 +53,9 @@ std::vector<double> ReadNumbers(const std::string& path, bool error_is_frame) {
   return v;
 }
 
-/// Reads a 4x4 row-major camera-to-world matrix (ScanNet pose/N.txt, 7-Scenes frame-N.pose.txt).
+}  // namespace
+
+// Declared in io/seven_scenes_poses.hpp (shared with ReadSevenScenesPoses).
 Eigen::Isometry3d ReadPoseMatrix(const std::string& path) {
   const std::vector<double> v = ReadNumbers(path, true);
   if (v.size() != 16) {
@@ -78,6 +81,8 @@ Eigen::Isometry3d ReadPoseMatrix(const std::string& path) {
   T.translation() = M.topRightCorner<3, 1>();
   return T;
 }
+
+namespace {
 
 /// Unit gravity from a file of three numbers. Throws BadDatasetError when it is not a vector.
 Eigen::Vector3d ReadGravity(const std::string& path) {
@@ -593,7 +598,8 @@ std::unique_ptr<Dataset> OpenScanNet(const std::string& dir, const DatasetOption
 }
 
 // ---------------------------------------------------------------------------------------------
-// 7-Scenes: frame-NNNNNN.color.png, .depth.png, .pose.txt, camera-intrinsics.txt.
+// 7-Scenes: frame-NNNNNN.color.png (or .color.jpg), .depth.png, .pose.txt,
+// camera-intrinsics.txt.
 
 std::unique_ptr<Dataset> OpenSevenScenes(const std::string& dir, const DatasetOptions& options) {
   CheckFolder(dir);
@@ -615,7 +621,10 @@ std::unique_ptr<Dataset> OpenSevenScenes(const std::string& dir, const DatasetOp
     FrameEntry e;
     e.timestamp = n / 30.0;  // 7-Scenes has no timestamps; Kinect v1 runs at 30 Hz.
     e.depth_path = base + ".depth.png";
+    // The published archives hold PNG colour; re-encoded copies often hold JPEG.
     e.color_path = base + ".color.png";
+    if (!fs::exists(e.color_path) && fs::exists(base + ".color.jpg"))
+      e.color_path = base + ".color.jpg";
     e.pose_path = base + ".pose.txt";
     frames.push_back(std::move(e));
   }

@@ -9,4 +9,8 @@ foreach(layer mapping rooms scene_graph)
     add_subdirectory(${layer})
   endif()
 endforeach()
+# The keyframe SLAM: Eigen and Ceres (its optimiser), still no I/O and no OpenCV.
+if(STRUX_WITH_SLAM)
+  add_subdirectory(slam)
+endif()
 add_subdirectory(pipeline)

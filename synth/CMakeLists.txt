@@ -1,8 +1,8 @@
 # strux::synth: the simulator core (scene model, presets, ray caster, depth noise, trajectories,
 # segmentation error model, ground-truth matching). Eigen + std only: no OpenCV, no files.
 strux_add_library(NAME synth
-  SOURCES scene.cpp presets.cpp presets_furnished.cpp renderer.cpp trajectory.cpp pose_drift.cpp
-          seg_noise.cpp ground_truth.cpp
+  SOURCES scene.cpp presets.cpp presets_furnished.cpp presets_slam.cpp renderer.cpp trajectory.cpp
+          pose_drift.cpp seg_noise.cpp ground_truth.cpp
   PUBLIC_DEPS strux::geometry)
 
 # strux::synth_io: scene descriptions in YAML/JSON, scene.json, label/instance images and the

@@ -126,5 +126,11 @@ SceneDescription DoorsPreset(uint64_t seed);
 SceneDescription FurnishedPreset(uint64_t seed);
 /// "kitchen": lower cabinets under a counter top in an L, U or galley, optional upper cabinets.
 SceneDescription KitchenPreset(uint64_t seed);
+/// "long_corridor": a 25-40 m corridor with side rooms, walked down and back (presets_slam.cpp).
+SceneDescription LongCorridorPreset(uint64_t seed);
+/// "loop": a ring of four or six rooms joined by doors, walked around to the start.
+SceneDescription LoopPreset(uint64_t seed);
+/// "low_texture": two or three rooms in a row with plain, nearly textureless walls.
+SceneDescription LowTexturePreset(uint64_t seed);
 
 }  // namespace strux::synth::preset_detail

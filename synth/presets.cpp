@@ -168,8 +168,8 @@ SceneDescription Glass(uint64_t seed) {
 }  // namespace
 
 std::vector<std::string> PresetNames() {
-  return {"room",  "apartment", "l_room",    "corridors", "curved",
-          "glass", "doors",     "furnished", "kitchen"};
+  return {"room",  "apartment", "l_room",  "corridors",     "curved", "glass",
+          "doors", "furnished", "kitchen", "long_corridor", "loop",   "low_texture"};
 }
 
 SceneDescription MakePreset(const std::string& name, uint64_t seed) {
@@ -182,6 +182,9 @@ SceneDescription MakePreset(const std::string& name, uint64_t seed) {
   if (name == "doors") return preset_detail::DoorsPreset(seed);
   if (name == "furnished") return preset_detail::FurnishedPreset(seed);
   if (name == "kitchen") return preset_detail::KitchenPreset(seed);
+  if (name == "long_corridor") return preset_detail::LongCorridorPreset(seed);
+  if (name == "loop") return preset_detail::LoopPreset(seed);
+  if (name == "low_texture") return preset_detail::LowTexturePreset(seed);
   std::string valid;
   for (const auto& n : PresetNames()) valid += (valid.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown preset '" + name + "' (valid: " + valid + ")");

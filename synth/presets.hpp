@@ -12,7 +12,7 @@
 namespace strux::synth {
 
 /// Names of the presets: room, apartment, l_room, corridors, curved, glass, doors, furnished,
-/// kitchen.
+/// kitchen, long_corridor, loop, low_texture.
 std::vector<std::string> PresetNames();
 
 /// The description of preset `name` for `seed`. Throws std::invalid_argument for an unknown name
@@ -34,6 +34,17 @@ std::vector<std::string> PresetNames();
 ///    (second run down a side wall, a dining set), a U (runs down both side walls) or a galley
 ///    (second run along the opposite wall, under a window); upper cabinets over the back run
 ///    (65 %, sometimes with a hood gap), else often a window over the counter; a tall unit.
+///  - long_corridor: a corridor 25-40 m long and 1.8-2.4 m wide with two to four side rooms
+///    (0.9 m doors or 1.4-1.8 m open side openings), posters and radiators along its walls; the
+///    waypoints go down one lane, turn before the far end and come back on the other (a loop,
+///    so the walk revisits the corridor; SLAM test material for drift along the corridor).
+///  - loop: a ring of four (2 x 2) or six (3 x 2) rooms, each 3.4-5 m, joined by one door
+///    between ring neighbours only; the waypoints pass through every room and its doors and
+///    close at the start (a loop closure opportunity). Posters, bookcases, desks by the walls.
+///  - low_texture: two or three 4.4-6 m rooms in a row joined by doors, every wall plain paint
+///    (material plain: only faint noise) in one colour with a skirting board, door frames and a
+///    few sockets and switches; texture only on the floor, a desk with a chair, sometimes a
+///    bookcase or a rug. The walk is the random door tour.
 ///  Furniture is always a box of a non-building class: the ground truth never calls it wall or
 ///  floor, and the wall behind it stays one wall component.
 SceneDescription MakePreset(const std::string& name, uint64_t seed);

@@ -137,6 +137,51 @@ void RenderConfig::SetHorizontalFov(int width_px, int height_px, double hfov_deg
   cy = 0.5 * (height_px - 1);
 }
 
+void ColorNoiseConfig::Validate() const {
+  auto check = [](const char* name, double value, double lo, double hi) {
+    if (!(std::isfinite(value) && value >= lo && value <= hi)) {
+      throw std::invalid_argument("ColorNoiseConfig: " + std::string(name) + " = " +
+                                  std::to_string(value) + " is outside [" + std::to_string(lo) +
+                                  ", " + std::to_string(hi) + "]");
+    }
+  };
+  check("read_sigma", read_sigma, 0.0, 50.0);
+  check("shot_gain", shot_gain, 0.0, 10.0);
+  check("exposure_sigma", exposure_sigma, 0.0, 1.0);
+  check("exposure_period_s", exposure_period_s, 0.1, 1000.0);
+  check("blur_shutter", blur_shutter, 0.0, 1.0);
+}
+
+ColorNoiseConfig ColorNoiseFor(ImageNoisePreset preset) {
+  ColorNoiseConfig c;
+  switch (preset) {
+    case ImageNoisePreset::kNone:
+      break;
+    case ImageNoisePreset::kRealistic:
+      c.read_sigma = 2.0;
+      c.shot_gain = 0.06;
+      c.exposure_sigma = 0.08;
+      c.blur_shutter = 0.4;
+      break;
+    case ImageNoisePreset::kStrong:
+      c.read_sigma = 4.0;
+      c.shot_gain = 0.15;
+      c.exposure_sigma = 0.2;
+      c.blur_shutter = 0.9;
+      break;
+  }
+  return c;
+}
+
+double ExposureGainAt(const ColorNoiseConfig& config, uint64_t seed, double t_s) {
+  if (config.exposure_sigma <= 0.0) return 1.0;
+  Rng rng(Hash64(seed, 0xE4905ull));
+  const double p0 = rng.Uniform(0, 2 * M_PI), p1 = rng.Uniform(0, 2 * M_PI);
+  const double w = 2 * M_PI / config.exposure_period_s;
+  const double signal = (std::sin(w * t_s + p0) + 0.5 * std::sin(2.7 * w * t_s + p1)) / 1.5;
+  return std::exp(config.exposure_sigma * signal);
+}
+
 void RenderConfig::Validate() const {
   Camera().Validate();
   if (!(depth_scale > 0)) throw std::invalid_argument("RenderConfig: depth_scale must be > 0");
@@ -145,6 +190,7 @@ void RenderConfig::Validate() const {
   }
   noise.Validate();
   depth_bias.Validate();
+  color_noise.Validate();
 }
 
 Renderer::~Renderer() = default;
@@ -258,7 +304,8 @@ inline float FastSin(float x) {
 
 }  // namespace
 
-RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera, uint64_t frame_seed) {
+RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera, uint64_t frame_seed,
+                               const FramePhotometry& photometry) {
   const RenderConfig& c = config_;
   const int W = c.width, H = c.height;
   const size_t N = static_cast<size_t>(W) * H;
@@ -360,6 +407,14 @@ RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera, uint64_t
   if (c.render_color) out.color = ColorImage(W, H, 3, 0);
   std::vector<int>& hit_fs = hit_scratch_;  // reused: no page faults per frame
   hit_fs.assign(N, -1);
+  // The photometric model needs the whole linear image first (motion blur); off, the colour is
+  // quantised per pixel as it is shaded.
+  const bool photometric =
+      c.render_color && (c.color_noise.Any() || photometry.exposure_gain != 1.0);
+  if (photometric) {
+    rgb_scratch_.resize(N);
+    t_scratch_.assign(N, std::numeric_limits<float>::infinity());
+  }
 
   // 2. Primary rays through the pixel centres: colour and the per-pixel visible surface.
   for (int ty = 0; ty < tiles_y; ++ty) {
@@ -373,6 +428,7 @@ RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera, uint64_t
           const Hit h = cand.empty() ? Hit{} : cast(cand, x, y);
           const size_t idx = static_cast<size_t>(v) * W + u;
           hit_fs[idx] = h.frame_surface;
+          if (photometric) t_scratch_[idx] = h.t;
           if (h.frame_surface >= 0) {
             out.color_instance.data[idx] =
                 surfaces_[static_cast<size_t>(fs[h.frame_surface].index)].id;
@@ -425,6 +481,10 @@ RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera, uint64_t
             rgb = sd.glass ? Eigen::Vector3f(0.62f, 0.74f, 0.86f) * (0.85f + 0.15f * (1.f - y))
                            : Eigen::Vector3f(f.rgb * k);
           }
+          if (photometric) {
+            rgb_scratch_[idx] = rgb;
+            continue;
+          }
           const uint64_t nh = Hash64(frame_seed ^ 0xC0104ull, idx);
           uint8_t* px = &out.color.data[idx * 3];
           for (int ch = 0; ch < 3; ++ch) {
@@ -436,6 +496,8 @@ RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera, uint64_t
       }
     }
   }
+
+  if (photometric) ApplyColorNoise(T_world_camera, frame_seed, photometry, &out);
 
   // 3. Depth samples: lateral jitter (re-cast only across surface boundaries), then the noise.
   const DepthNoiseConfig& nz = c.noise;
@@ -512,6 +574,97 @@ RenderedFrame Renderer::Render(const Eigen::Isometry3d& T_world_camera, uint64_t
     }
   }
   return out;
+}
+
+namespace {
+
+/// Bilinear sample of the linear image `img` (W x H) at (x, y) pixels, clamped to the borders.
+Eigen::Vector3f SampleBilinear(const std::vector<Eigen::Vector3f>& img, int W, int H, float x,
+                               float y) {
+  x = std::clamp(x, 0.f, static_cast<float>(W - 1));
+  y = std::clamp(y, 0.f, static_cast<float>(H - 1));
+  const int x0 = std::min(static_cast<int>(x), W - 2 < 0 ? 0 : W - 2);
+  const int y0 = std::min(static_cast<int>(y), H - 2 < 0 ? 0 : H - 2);
+  const int x1 = std::min(x0 + 1, W - 1), y1 = std::min(y0 + 1, H - 1);
+  const float tx = x - x0, ty = y - y0;
+  auto at = [&](int u, int v) { return img[static_cast<size_t>(v) * W + u]; };
+  return (at(x0, y0) * (1 - tx) + at(x1, y0) * tx) * (1 - ty) +
+         (at(x0, y1) * (1 - tx) + at(x1, y1) * tx) * ty;
+}
+
+/// Motion blur of the sharp linear image `sharp`: every pixel averages the image along its own
+/// image motion between the previous pose and this one (from its depth along the ray `t`, or
+/// the rotation alone where the ray hits nothing), over `shutter` of the frame interval centred
+/// on the frame time; at most 24 samples per pixel.
+std::vector<Eigen::Vector3f> MotionBlur(const std::vector<Eigen::Vector3f>& sharp,
+                                        const std::vector<float>& t, const RenderConfig& c,
+                                        const Eigen::Isometry3d& T_world_camera,
+                                        const Eigen::Isometry3d& T_world_previous, double shutter) {
+  const int W = c.width, H = c.height;
+  const Eigen::Isometry3f T_pc = (T_world_previous.inverse() * T_world_camera).cast<float>();
+  const Eigen::Matrix3f R = T_pc.linear();
+  const Eigen::Vector3f tr = T_pc.translation();
+  const float fx = static_cast<float>(c.fx), fy = static_cast<float>(c.fy);
+  const float cx = static_cast<float>(c.cx), cy = static_cast<float>(c.cy);
+  const float b = static_cast<float>(shutter);
+  std::vector<Eigen::Vector3f> out(sharp.size());
+  for (int v = 0; v < H; ++v) {
+    for (int u = 0; u < W; ++u) {
+      const size_t idx = static_cast<size_t>(v) * W + u;
+      const Eigen::Vector3f ray((u - cx) / fx, (v - cy) / fy, 1.f);
+      const Eigen::Vector3f q = std::isfinite(t[idx]) ? Eigen::Vector3f(R * (t[idx] * ray) + tr)
+                                                      : Eigen::Vector3f(R * ray);
+      if (q.z() <= 1e-3f) {
+        out[idx] = sharp[idx];
+        continue;
+      }
+      // Image motion over one frame interval: from the previous position to this one.
+      const float du = u - (fx * q.x() / q.z() + cx), dv = v - (fy * q.y() / q.z() + cy);
+      const float len = b * std::sqrt(du * du + dv * dv);
+      const int n = std::clamp(static_cast<int>(std::ceil(len)), 1, 24);
+      if (n == 1) {
+        out[idx] = sharp[idx];
+        continue;
+      }
+      Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+      for (int k = 0; k < n; ++k) {
+        const float s = b * ((k + 0.5f) / n - 0.5f);
+        sum += SampleBilinear(sharp, W, H, u + s * du, v + s * dv);
+      }
+      out[idx] = sum / static_cast<float>(n);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+void Renderer::ApplyColorNoise(const Eigen::Isometry3d& T_world_camera, uint64_t frame_seed,
+                               const FramePhotometry& photometry, RenderedFrame* out) {
+  const ColorNoiseConfig& cn = config_.color_noise;
+  std::vector<Eigen::Vector3f> blurred;
+  const std::vector<Eigen::Vector3f>* src = &rgb_scratch_;
+  if (cn.blur_shutter > 0.0 && photometry.has_previous) {
+    blurred = MotionBlur(rgb_scratch_, t_scratch_, config_, T_world_camera,
+                         photometry.T_world_previous, cn.blur_shutter);
+    src = &blurred;
+  }
+  const float gain = static_cast<float>(photometry.exposure_gain) * 255.f;
+  const float read2 = static_cast<float>(cn.read_sigma * cn.read_sigma);
+  const float shot = static_cast<float>(cn.shot_gain);
+  for (size_t idx = 0; idx < src->size(); ++idx) {
+    const Eigen::Vector3f level = (*src)[idx] * gain;
+    // The renderer's +-1 level dither, then the sensor noise from the Gaussian table.
+    const uint64_t nh = Hash64(frame_seed ^ 0xC0104ull, idx);
+    const uint64_t gh = Hash64(frame_seed ^ 0xC0105ull, idx);
+    uint8_t* px = &out->color.data[idx * 3];
+    for (int ch = 0; ch < 3; ++ch) {
+      const float dither = (static_cast<float>((nh >> (ch * 8)) & 0xFF) - 127.5f) * (2.0f / 255.f);
+      const float sigma = std::sqrt(read2 + shot * std::max(level[ch], 0.f));
+      const float g = gauss_table_[(gh >> (ch * 16)) & 0xFFFF];
+      px[ch] = static_cast<uint8_t>(std::clamp(level[ch] + dither + sigma * g, 0.f, 255.f));
+    }
+  }
 }
 
 }  // namespace strux::synth

@@ -124,18 +124,66 @@ enum class DepthBiasPreset { kNone, kKinect, kStrong };
 /// The DepthBiasConfig of `preset` (see DepthBiasConfig for the values and their sources).
 DepthBiasConfig DepthBiasFor(DepthBiasPreset preset);
 
+/// Photometric model of the colour camera, applied in this order: motion blur (the sharp image
+/// averaged along each pixel's image motion over the shutter time; needs the previous pose),
+/// exposure gain (FramePhotometry::exposure_gain, see ExposureGainAt), then Gaussian sensor
+/// noise of variance read_sigma^2 + shot_gain * level per pixel and channel, then quantisation.
+/// All zero (the default) keeps the renderer's output as before: colour with a +-1 level dither
+/// only.
+struct ColorNoiseConfig {
+  double read_sigma = 0.0;         ///< Read noise sigma, 8-bit levels.
+  double shot_gain = 0.0;          ///< Shot noise: variance += shot_gain * level, levels.
+  double exposure_sigma = 0.0;     ///< Auto-exposure changes: log gain amplitude (0.1 ~ +-10 %).
+  double exposure_period_s = 7.0;  ///< Typical period of the exposure changes, seconds.
+  double blur_shutter = 0.0;       ///< Motion blur: shutter time / frame interval (0..1; 0 = off).
+
+  /// True when any photometric effect is on.
+  bool Any() const {
+    return read_sigma > 0.0 || shot_gain > 0.0 || exposure_sigma > 0.0 || blur_shutter > 0.0;
+  }
+  /// Throws std::invalid_argument naming the field for a negative or implausible value
+  /// (read_sigma <= 50, shot_gain <= 10, exposure_sigma <= 1, exposure_period_s > 0,
+  /// blur_shutter in [0, 1]).
+  void Validate() const;
+  template <class Self, class V>
+  static void VisitFields(Self& self, V& v) {
+    v("read_sigma", self.read_sigma);
+    v("shot_gain", self.shot_gain);
+    v("exposure_sigma", self.exposure_sigma);
+    v("exposure_period_s", self.exposure_period_s);
+    v("blur_shutter", self.blur_shutter);
+  }
+};
+
+/// Named colour-noise settings (`strux synth --image-noise`).
+///  - none: off (the default; outputs as before).
+///  - realistic: a consumer RGB-D colour camera indoors (Kinect v1 / Xtion class): read noise
+///    2 levels, shot gain 0.06 (sigma ~4 levels at level 200), exposure +-8 % over ~7 s, shutter
+///    40 % of the frame interval (13 ms at 30 Hz).
+///  - strong: dim light: read noise 4, shot gain 0.15, exposure +-20 %, shutter 90 %.
+enum class ImageNoisePreset { kNone, kRealistic, kStrong };
+
+/// The ColorNoiseConfig of `preset`.
+ColorNoiseConfig ColorNoiseFor(ImageNoisePreset preset);
+
+/// Exposure gain (> 0, 1 = nominal) of `config` at time `t_s` seconds for sequence seed `seed`:
+/// exp(exposure_sigma * a smooth signal in [-1, 1] whose phases come from the seed). 1 when
+/// exposure_sigma is 0.
+double ExposureGainAt(const ColorNoiseConfig& config, uint64_t seed, double t_s);
+
 /// Renderer configuration.
 struct RenderConfig {
-  double fx = 525.0;            ///< Focal length x, pixels.
-  double fy = 525.0;            ///< Focal length y, pixels.
-  double cx = 319.5;            ///< Principal point x, pixels.
-  double cy = 239.5;            ///< Principal point y, pixels.
-  int width = 640;              ///< Image width, pixels.
-  int height = 480;             ///< Image height, pixels.
-  double depth_scale = 5000.0;  ///< Raw depth units per metre.
-  bool render_color = true;     ///< False: skip texturing (colour image left empty).
-  DepthNoiseConfig noise;       ///< Depth noise model.
-  DepthBiasConfig depth_bias;   ///< Systematic depth error (off by default; also with noise off).
+  double fx = 525.0;             ///< Focal length x, pixels.
+  double fy = 525.0;             ///< Focal length y, pixels.
+  double cx = 319.5;             ///< Principal point x, pixels.
+  double cy = 239.5;             ///< Principal point y, pixels.
+  int width = 640;               ///< Image width, pixels.
+  int height = 480;              ///< Image height, pixels.
+  double depth_scale = 5000.0;   ///< Raw depth units per metre.
+  bool render_color = true;      ///< False: skip texturing (colour image left empty).
+  DepthNoiseConfig noise;        ///< Depth noise model.
+  DepthBiasConfig depth_bias;    ///< Systematic depth error (off by default; also with noise off).
+  ColorNoiseConfig color_noise;  ///< Photometric noise of the colour image (off by default).
 
   /// The intrinsics as a PinholeCamera.
   PinholeCamera Camera() const { return {fx, fy, cx, cy, width, height}; }
@@ -159,7 +207,17 @@ struct RenderConfig {
     v("render_color", self.render_color);
     v("noise", self.noise);
     v("depth_bias", self.depth_bias);
+    v("color_noise", self.color_noise);
   }
+};
+
+/// Per-frame photometric state passed to Renderer::Render (sequence.cpp derives it from the
+/// frame time and the previous pose).
+struct FramePhotometry {
+  double exposure_gain = 1.0;  ///< Multiplies the colour (before the sensor noise).
+  bool has_previous = false;   ///< True: T_world_previous is set (motion blur needs it).
+  Eigen::Isometry3d T_world_previous = Eigen::Isometry3d::Identity();  ///< Previous frame's
+                                                                       ///< camera-to-world pose.
 };
 
 /// One rendered frame.
@@ -184,7 +242,10 @@ class Renderer {
 
   /// Renders the view from camera-to-world pose `T_world_camera` (metres). `frame_seed` drives
   /// the depth noise and colour sensor noise: the same seed and pose give the same bytes.
-  RenderedFrame Render(const Eigen::Isometry3d& T_world_camera, uint64_t frame_seed);
+  /// `photometry` feeds config().color_noise (exposure, motion blur); it has no effect while
+  /// color_noise is off, except that an exposure gain other than 1 is still applied.
+  RenderedFrame Render(const Eigen::Isometry3d& T_world_camera, uint64_t frame_seed,
+                       const FramePhotometry& photometry = {});
 
   /// The configuration in use.
   const RenderConfig& config() const { return config_; }
@@ -198,11 +259,25 @@ class Renderer {
   std::vector<float> gauss_table_;  ///< Standard normal variates for hashing.
   Eigen::Vector3d light_world_;
   std::vector<int> hit_scratch_;  ///< Per-pixel hit of the primary rays (reused per frame).
+  std::vector<float> t_scratch_;  ///< Per-pixel ray parameter of the primary hits (motion blur).
+  std::vector<Eigen::Vector3f> rgb_scratch_;  ///< Linear colour before the photometric model.
+
+  /// Applies config_.color_noise to the linear colour in rgb_scratch_ and writes `out->color`.
+  void ApplyColorNoise(const Eigen::Isometry3d& T_world_camera, uint64_t frame_seed,
+                       const FramePhotometry& photometry, RenderedFrame* out);
 };
 
 }  // namespace strux::synth
 
 namespace strux {
+template <>
+struct EnumNames<synth::ImageNoisePreset> {
+  static constexpr std::array<std::pair<synth::ImageNoisePreset, const char*>, 3> kTable{{
+      {synth::ImageNoisePreset::kNone, "none"},
+      {synth::ImageNoisePreset::kRealistic, "realistic"},
+      {synth::ImageNoisePreset::kStrong, "strong"},
+  }};
+};
 template <>
 struct EnumNames<synth::DepthBiasPreset> {
   static constexpr std::array<std::pair<synth::DepthBiasPreset, const char*>, 3> kTable{{

@@ -152,8 +152,12 @@ SynthSummary WriteSynthSequence(const SceneDescription& desc, const SynthConfig&
   for (size_t i = 0; i < n; ++i) {
     const double t = traj.timestamps_s[i];
     const uint64_t frame_seed = Hash64(config.seed, i);
+    FramePhotometry photo;
+    photo.exposure_gain = ExposureGainAt(config.render.color_noise, config.seed, t);
+    photo.has_previous = i > 0;
+    photo.T_world_previous = traj.T_world_camera[i > 0 ? i - 1 : 0];
     const auto r0 = std::chrono::steady_clock::now();
-    RenderedFrame f = renderer.Render(traj.T_world_camera[i], frame_seed);
+    RenderedFrame f = renderer.Render(traj.T_world_camera[i], frame_seed, photo);
     render_ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - r0).count());
     const std::string name = Stamp(t) + ".png";

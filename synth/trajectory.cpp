@@ -183,6 +183,76 @@ std::vector<Vector2d> RoomTour(const SceneModel& scene, const std::vector<Door>&
   return pts;
 }
 
+/// Length of the polyline `p`, metres.
+double PolylineLength(const std::vector<Vector2d>& p) {
+  double l = 0;
+  for (size_t i = 1; i < p.size(); ++i) l += (p[i] - p[i - 1]).norm();
+  return l;
+}
+
+/// The description's waypoints as a route: with `laps` > 0 exactly that many rounds (the closed
+/// loop, or out and back along an open path), ending at the first waypoint; else repeated
+/// (loop) or walked back and forth (open path) until at least `needed_m` metres long.
+std::vector<Vector2d> WaypointRoute(const SceneDescription& desc, double needed_m, int laps) {
+  std::vector<Vector2d> base = desc.waypoints;
+  if (desc.waypoints_loop) base.push_back(base.front());
+  std::vector<Vector2d> pts = base;
+  if (laps > 0) {
+    if (!desc.waypoints_loop) pts.insert(pts.end(), base.rbegin() + 1, base.rend());
+    const std::vector<Vector2d> lap = pts;
+    for (int k = 1; k < laps; ++k) pts.insert(pts.end(), lap.begin() + 1, lap.end());
+  } else {
+    double len = PolylineLength(pts);
+    bool forward = false;
+    while (len < needed_m && base.size() > 1) {
+      if (desc.waypoints_loop) {
+        pts.insert(pts.end(), base.begin() + 1, base.end());
+      } else {
+        if (forward) {
+          pts.insert(pts.end(), base.begin() + 1, base.end());
+        } else {
+          pts.insert(pts.end(), base.rbegin() + 1, base.rend());
+        }
+        forward = !forward;
+      }
+      len = PolylineLength(pts);
+    }
+  }
+  if (pts.size() == 1) pts.push_back(pts[0] + Vector2d(0.3, 0));
+  return pts;
+}
+
+/// Random door tours from room 0 (RoomTour): with `laps` > 0 that many tours and a return to
+/// the first point, else tours until at least `needed_m` metres. Fewer than two points when no
+/// room has free points.
+std::vector<Vector2d> TourRoute(const SceneModel& scene, const std::vector<Door>& doors,
+                                double margin, double z, Rng& rng, double needed_m, int laps) {
+  std::vector<Vector2d> pts;
+  double len = 0;
+  for (int k = 0; laps > 0 ? k < laps : len < needed_m; ++k) {
+    auto tour = RoomTour(scene, doors, margin, z, rng, 0);
+    if (tour.size() < 2) break;
+    for (const auto& p : tour) {
+      if (!pts.empty()) len += (p - pts.back()).norm();
+      pts.push_back(p);
+    }
+  }
+  if (laps > 0 && pts.size() >= 2) pts.push_back(pts.front());
+  return pts;
+}
+
+/// The walking speed (m/s) for which cfg.frames frames with the walk's +-30 % speed variation
+/// (phase `phase0`) cover exactly `route_m` metres.
+double FittedSpeed(double route_m, const TrajectoryConfig& cfg, double phase0) {
+  const double dt = 1.0 / cfg.rate_hz;
+  double steps = 0.0;  // sum of dt * (speed factor) over the cfg.frames - 1 steps
+  for (int i = 0; i + 1 < cfg.frames; ++i) {
+    const double t = i * dt;
+    steps += dt * (1.0 + 0.3 * std::sin(2 * M_PI * t / 9.0 + phase0));
+  }
+  return steps > 0.0 ? route_m / steps : cfg.speed_mps;
+}
+
 /// Low-pass filter (three box passes ~ Gaussian) of a sequence.
 std::vector<double> Smooth(const std::vector<double>& x, int radius) {
   std::vector<double> a = x, b(x.size());
@@ -243,6 +313,7 @@ void TrajectoryConfig::Validate() const {
   if (!(max_roll_deg >= 0 && max_roll_deg <= 90)) fail("max_roll_deg must be in [0, 90] degrees");
   if (!(max_pitch_deg >= 0 && max_pitch_deg <= 80))
     fail("max_pitch_deg must be in [0, 80] degrees");
+  if (laps < 0 || laps > 100) fail("laps must be in [0, 100]");
 }
 
 void OdometryConfig::Validate() const {
@@ -285,42 +356,9 @@ Trajectory GenerateTrajectory(const SceneModel& scene, const TrajectoryConfig& c
     // 1. Waypoints.
     std::vector<Vector2d> pts;
     if (!desc.waypoints.empty()) {
-      std::vector<Vector2d> base = desc.waypoints;
-      if (desc.waypoints_loop) base.push_back(base.front());
-      pts = base;
-      double len = 0;
-      auto length = [](const std::vector<Vector2d>& p) {
-        double l = 0;
-        for (size_t i = 1; i < p.size(); ++i) l += (p[i] - p[i - 1]).norm();
-        return l;
-      };
-      len = length(pts);
-      bool forward = false;
-      while (len < needed_m && base.size() > 1) {
-        if (desc.waypoints_loop) {
-          pts.insert(pts.end(), base.begin() + 1, base.end());
-        } else {
-          if (forward) {
-            pts.insert(pts.end(), base.begin() + 1, base.end());
-          } else {
-            pts.insert(pts.end(), base.rbegin() + 1, base.rend());
-          }
-          forward = !forward;
-        }
-        len = length(pts);
-      }
-      if (pts.size() == 1) pts.push_back(pts[0] + Vector2d(0.3, 0));
+      pts = WaypointRoute(desc, needed_m, cfg.laps);
     } else {
-      const int start = 0;
-      double len = 0;
-      while (len < needed_m) {
-        auto tour = RoomTour(scene, doors, margin, zmid, rng, start);
-        if (tour.size() < 2) break;
-        for (const auto& p : tour) {
-          if (!pts.empty()) len += (p - pts.back()).norm();
-          pts.push_back(p);
-        }
-      }
+      pts = TourRoute(scene, doors, margin, zmid, rng, needed_m, cfg.laps);
       if (pts.size() < 2) {
         last_problem = "no room has free points with " + std::to_string(margin) + " m clearance";
         continue;
@@ -338,6 +376,7 @@ Trajectory GenerateTrajectory(const SceneModel& scene, const TrajectoryConfig& c
                           rng.Uniform(0, 6.3), rng.Uniform(0, 6.3)};
     std::vector<Vector2d> xy(static_cast<size_t>(cfg.frames));
     std::vector<double> heading(xy.size());
+    const double speed = cfg.laps > 0 ? FittedSpeed(arc.back(), cfg, ph[0]) : cfg.speed_mps;
     double s = 0;
     size_t seg = 0;
     for (int i = 0; i < cfg.frames; ++i) {
@@ -348,7 +387,7 @@ Trajectory GenerateTrajectory(const SceneModel& scene, const TrajectoryConfig& c
       const double span = arc[j] - arc[seg];
       const double a = span > 1e-9 ? (target - arc[seg]) / span : 0.0;
       xy[static_cast<size_t>(i)] = dense[seg] + a * (dense[j] - dense[seg]);
-      s += cfg.speed_mps * dt * (1.0 + 0.3 * std::sin(2 * M_PI * t / 9.0 + ph[0]));
+      s += speed * dt * (1.0 + 0.3 * std::sin(2 * M_PI * t / 9.0 + ph[0]));
     }
     // Heading from the path tangent over +-0.5 s (kept when the camera barely moves).
     for (int i = 0; i < cfg.frames; ++i) {
@@ -429,6 +468,16 @@ Trajectory GenerateTrajectory(const SceneModel& scene, const TrajectoryConfig& c
   throw std::runtime_error("trajectory: no collision-free camera path in scene '" + desc.name +
                            "' after " + std::to_string(cfg.max_attempts) +
                            " attempts: " + last_problem);
+}
+
+double RouteLengthM(const Trajectory& traj) {
+  double l = 0.0;
+  for (size_t i = 1; i < traj.T_world_camera.size(); ++i) {
+    l += (traj.T_world_camera[i].translation() - traj.T_world_camera[i - 1].translation())
+             .head<2>()
+             .norm();
+  }
+  return l;
 }
 
 std::vector<Eigen::Isometry3d> SimulateOdometry(const std::vector<Eigen::Isometry3d>& gt,

@@ -39,9 +39,14 @@ struct TrajectoryConfig {
                               ///< shake stays inside the bound). 0 = off.
   double max_pitch_deg = 0.0;  ///< > 0: pitch sweeps smoothly over [-max, max] degrees (0..80;
                                ///< replaces pitch_deg and its 6 degree wobble). 0 = off.
+  int laps = 0;  ///< > 0: the walk is exactly `laps` rounds of the route and ends where it
+                 ///< started (waypoints: the closed loop, or out and back for an open path;
+                 ///< else `laps` random door tours and a return to the first point); the mean
+                 ///< speed is then set so that the walk takes `frames` frames (speed_mps is
+                 ///< ignored; see RouteLengthM). 0 = repeat the route until the frames run out.
 
-  /// Throws std::invalid_argument for non-positive counts/rates, inconsistent heights or tilt
-  /// maxima outside [0, 90] (roll) / [0, 80] (pitch) degrees.
+  /// Throws std::invalid_argument for non-positive counts/rates, inconsistent heights, tilt
+  /// maxima outside [0, 90] (roll) / [0, 80] (pitch) degrees or laps outside [0, 100].
   void Validate() const;
   template <class Self, class V>
   static void VisitFields(Self& self, V& v) {
@@ -59,6 +64,7 @@ struct TrajectoryConfig {
     v("max_attempts", self.max_attempts);
     v("max_roll_deg", self.max_roll_deg);
     v("max_pitch_deg", self.max_pitch_deg);
+    v("laps", self.laps);
   }
 };
 
@@ -73,6 +79,10 @@ struct Trajectory {
 /// too small for the clearance, or rooms not connected by doors).
 Trajectory GenerateTrajectory(const SceneModel& scene, const TrajectoryConfig& config,
                               uint64_t seed);
+
+/// Length in metres of the horizontal path of `traj` (sum of the camera steps in x, y): with
+/// TrajectoryConfig::laps the mean speed is this length over the duration.
+double RouteLengthM(const Trajectory& traj);
 
 /// Odometry drift model: each relative motion is perturbed in proportion to its length, plus a
 /// constant scale error; errors accumulate (random walk in the relative motion).

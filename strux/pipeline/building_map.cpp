@@ -20,14 +20,19 @@ BuildingMap::BuildingMap(const MapConfig& config, const SensorConfig& sensor,
   }
 }
 
-void BuildingMap::Add(const RgbdFrame& frame, const FrameResult& result) {
+std::vector<int> BuildingMap::Add(const RgbdFrame& frame, const FrameResult& result) {
+  std::vector<int> id_of_component(result.components.size(), -1);
   if (!result.T_world_camera) {
     ++frames_unposed_;
-    return;
+    return id_of_component;
   }
   const auto t0 = std::chrono::steady_clock::now();
   const auto obs = MakeFrameObservations(frame, result, sensor_, up_world_, config_.observations);
-  map_.Update(*obs);
+  const std::vector<int> ids = map_.Update(*obs);
+  for (size_t o = 0; o < ids.size() && o < obs->observations.size(); ++o) {
+    const int c = obs->observations[o].frame_component;
+    if (c >= 0 && static_cast<size_t>(c) < id_of_component.size()) id_of_component[c] = ids[o];
+  }
   add_ms_.push_back(
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   ++frames_mapped_;
@@ -35,6 +40,7 @@ void BuildingMap::Add(const RgbdFrame& frame, const FrameResult& result) {
   if (trajectory_.empty() ||
       (trajectory_.back().translation() - T.translation()).norm() >= kTrajectoryStepM)
     trajectory_.push_back(T);
+  return id_of_component;
 }
 
 scene_graph::SceneGraph BuildingMap::BuildGraph() {

@@ -26,8 +26,10 @@ class BuildingMap {
   BuildingMap(const MapConfig& config, const SensorConfig& sensor,
               std::optional<Eigen::Vector3d> up_world);
 
-  /// Adds one frame's result. Frames without a pose are counted and not mapped.
-  void Add(const RgbdFrame& frame, const FrameResult& result);
+  /// Adds one frame's result. Frames without a pose are counted and not mapped. Returns, per
+  /// component of `result`, the id of the map component it created or grew (-1: none, or an
+  /// unposed frame); ids may later be merged away (map().Resolve).
+  std::vector<int> Add(const RgbdFrame& frame, const FrameResult& result);
 
   /// The scene graph of the map so far: a final re-association pass, the layout from the
   /// reliable components and the keyframe path, and the graph. May be called repeatedly.

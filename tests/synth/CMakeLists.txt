@@ -3,6 +3,7 @@
 strux_add_test(NAME synth_tests
   SOURCES scene_test.cpp render_test.cpp trajectory_test.cpp ground_truth_test.cpp
           depth_bias_test.cpp rich_presets_test.cpp tilt_drift_test.cpp
+          slam_presets_test.cpp
   LIBS strux::synth)
 if(TARGET strux::io)
   strux_add_test(NAME synth_io_tests SOURCES synth_io_test.cpp drift_io_test.cpp
