@@ -106,8 +106,12 @@ SlamFrameReport SlamRuntime::Step(const RgbdFrame& frame) {
   // Later keyframes are skipped while mapping is behind (tracking never waits for it).
   if (r.new_keyframe && !queue_full) {
     Job job;
-    job.index = static_cast<int>(keyframe_of_job_.size());
-    keyframe_of_job_.push_back(-1);
+    {
+      // The mapping thread writes keyframe_of_job_ entries under the map lock.
+      std::lock_guard<std::mutex> lock(map_mutex_);
+      job.index = static_cast<int>(keyframe_of_job_.size());
+      keyframe_of_job_.push_back(-1);
+    }
     job.frame = frame;
     job.frame.T_world_camera = *r.T_world_camera;
     job.features = std::move(features);
