@@ -38,6 +38,7 @@ void ConstraintsConfig::Validate() const {
   Require(sigma_offset_min_m > 0, "constraints.sigma_offset_min_m", "must be > 0");
   Require(offset_sigma_per_m >= 0, "constraints.offset_sigma_per_m", "must be >= 0");
   Require(normal_sigma_lever_m > 0, "constraints.normal_sigma_lever_m", "must be > 0 metres");
+  Require(gate_sigmas > 0, "constraints.gate_sigmas", "must be > 0");
 }
 
 void LocalMappingConfig::Validate() const {
@@ -149,16 +150,26 @@ void LocalMapper::AddPlaneTerms(const SlamMap& map, const std::vector<int>& keyf
                                 BaProblem* problem) const {
   const ConstraintsConfig& c = config_.constraints;
   std::vector<char> used(map.planes().size(), 0);
-  for (int kf : keyframes)
-    for (const PlaneSighting& s : map.keyframes()[static_cast<size_t>(kf)].planes) {
-      if (!map.planes()[static_cast<size_t>(s.plane_id)].initialised) continue;
+  for (int kf : keyframes) {
+    const Keyframe& k = map.keyframes()[static_cast<size_t>(kf)];
+    for (const PlaneSighting& s : k.planes) {
+      const PlaneLandmark& landmark = map.planes()[static_cast<size_t>(s.plane_id)];
+      if (!landmark.initialised) continue;
+      const double sigma_n = std::max(s.sigma_normal_rad, c.sigma_normal_min_deg * kDegToRad);
+      const double sigma_d = std::max(s.sigma_offset_m, c.sigma_offset_min_m);
+      // Gate: a sighting that disagrees with the landmark at the keyframe's point-based pose
+      // (a biased piece, a wrong association) would pull the poses instead of holding them.
+      const Plane predicted = landmark.plane_world.Transformed(k.T_world_camera.inverse());
+      const double angle =
+          std::acos(std::clamp(predicted.normal.dot(s.plane_cam.normal), -1.0, 1.0));
+      if (angle > c.gate_sigmas * sigma_n ||
+          std::abs(predicted.d - s.plane_cam.d) > c.gate_sigmas * sigma_d)
+        continue;
       used[static_cast<size_t>(s.plane_id)] = 1;
       if (c.plane_observations)
-        problem->plane_observations.push_back(
-            {kf, s.plane_id, s.plane_cam,
-             std::max(s.sigma_normal_rad, c.sigma_normal_min_deg * kDegToRad),
-             std::max(s.sigma_offset_m, c.sigma_offset_min_m)});
+        problem->plane_observations.push_back({kf, s.plane_id, s.plane_cam, sigma_n, sigma_d});
     }
+  }
   std::vector<PlaneLandmark> planes;
   for (const PlaneLandmark& p : map.planes())
     if (p.id >= 0 && used[static_cast<size_t>(p.id)]) {
@@ -168,8 +179,12 @@ void LocalMapper::AddPlaneTerms(const SlamMap& map, const std::vector<int>& keyf
   if (c.points_on_planes)
     for (const BaPoint& p : problem->points) {
       const int plane_id = map.points()[static_cast<size_t>(p.id)].plane_id;
-      if (plane_id >= 0 && used[static_cast<size_t>(plane_id)])
-        problem->points_on_planes.push_back({p.id, plane_id, c.point_on_plane_sigma_m});
+      if (plane_id < 0 || !used[static_cast<size_t>(plane_id)]) continue;
+      // The same gate for points: one that has drifted off its plane is not pulled back to it.
+      const Plane& plane = map.planes()[static_cast<size_t>(plane_id)].plane_world;
+      if (std::abs(plane.SignedDistance(p.p_world)) > c.gate_sigmas * c.point_on_plane_sigma_m)
+        continue;
+      problem->points_on_planes.push_back({p.id, plane_id, c.point_on_plane_sigma_m});
     }
   problem->priors = StructuralPriors(planes, up_world, c);
 }

@@ -23,13 +23,16 @@ namespace strux::slam {
 
 /// Which building-component constraints enter the bundle adjustments (each switchable).
 struct ConstraintsConfig {
-  bool enabled = true;                   ///< Master switch (`strux slam --constraints on|off`).
-  bool plane_observations = true;        ///< Keyframe-to-plane residuals.
-  bool points_on_planes = true;          ///< Map points on a component lie on its plane.
-  bool floor_along_gravity = true;       ///< The floor's normal along up (when up is known).
-  bool walls_vertical = true;            ///< Walls' normals perpendicular to up.
-  bool manhattan_walls = true;           ///< Walls within manhattan_tolerance_deg of parallel or
-                                         ///< perpendicular to each other are made exactly so.
+  bool enabled = true;              ///< Master switch (`strux slam --constraints on|off`).
+  bool plane_observations = true;   ///< Keyframe-to-plane residuals.
+  bool points_on_planes = true;     ///< Map points on a component lie on its plane.
+  bool floor_along_gravity = true;  ///< The floor's normal along up (when up is known).
+  bool walls_vertical = true;       ///< Walls' normals perpendicular to up.
+  bool manhattan_walls = false;     ///< Walls within manhattan_tolerance_deg of parallel or
+                                    ///< perpendicular to each other are made exactly so. Off by
+                                    ///< default: without the room layout it ties any two walls
+                                    ///< (vS-Graphs ties only the walls of one room), which
+                                    ///< costs on real sequences (docs/benchmarks.md, issue 11).
   double manhattan_tolerance_deg = 4.0;  ///< See manhattan_walls, degrees.
   double prior_sigma_deg = 1.0;          ///< Sigma of the structural priors, degrees.
   double point_on_plane_sigma_m = 0.02;  ///< Sigma of point-on-plane residuals, metres.
@@ -40,6 +43,8 @@ struct ConstraintsConfig {
   double offset_sigma_per_m = 0.01;      ///< A plane observation's offset sigma grows by this per
                                          ///< metre of range (calibration error of real depth,
                                          ///< about 1 % of the range), metres per metre.
+  double gate_sigmas = 3.0;              ///< A sighting farther than this many sigmas from its
+                                         ///< landmark at the keyframe's pose is not used.
   double normal_sigma_lever_m = 0.5;     ///< Its normal sigma is the offset sigma over this lever
                                          ///< (half a component's extent), metres.
 
@@ -62,6 +67,7 @@ struct ConstraintsConfig {
     v("sigma_offset_min_m", self.sigma_offset_min_m);
     v("offset_sigma_per_m", self.offset_sigma_per_m);
     v("normal_sigma_lever_m", self.normal_sigma_lever_m);
+    v("gate_sigmas", self.gate_sigmas);
   }
 };
 
