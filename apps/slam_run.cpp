@@ -12,23 +12,15 @@
 #include "apps/detect_io.hpp"
 #include "apps/progress.hpp"
 #include "io/config_yaml.hpp"
+#include "io/trajectory.hpp"
 
 namespace strux::apps {
 namespace {
 
-/// "timestamp tx ty tz qx qy qz qw" of a camera-to-world pose (TUM).
-std::string TumLine(double timestamp, const Eigen::Isometry3d& T_world_camera) {
-  const Eigen::Quaterniond q(T_world_camera.linear());
-  const Eigen::Vector3d& t = T_world_camera.translation();
-  char line[256];
-  std::snprintf(line, sizeof(line), "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", timestamp, t.x(),
-                t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
-  return line;
-}
-
 std::string TrajectoryText(const std::vector<pipeline::SlamPose>& poses) {
   std::string text = "# strux slam: timestamp tx ty tz qx qy qz qw (camera to world, metres)\n";
-  for (const pipeline::SlamPose& p : poses) text += TumLine(p.timestamp, p.T_world_camera);
+  for (const pipeline::SlamPose& p : poses)
+    text += io::TumTrajectoryLine(p.timestamp, p.T_world_camera);
   return text;
 }
 
@@ -37,7 +29,7 @@ std::string KeyframesText(const slam::SlamMap& map) {
   for (const slam::Keyframe& kf : map.keyframes()) {
     if (kf.bad) continue;
     text += std::to_string(kf.id) + " " + std::to_string(kf.frame_index) + " " +
-            TumLine(kf.timestamp, kf.T_world_camera);
+            io::TumTrajectoryLine(kf.timestamp, kf.T_world_camera);
     text.pop_back();
     text += " " + std::to_string(map.TrackedPoints(kf.id)) + " " +
             std::to_string(kf.planes.size()) + "\n";

@@ -91,17 +91,20 @@ InterpolatedPose InterpolatePose(const Trajectory& trajectory, double t) {
   return out;
 }
 
+std::string TumTrajectoryLine(double timestamp, const Eigen::Vector3d& t,
+                              const Eigen::Quaterniond& q) {
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "%.6f %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", timestamp, t.x(),
+                t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+  return buf;
+}
+
 void WriteTumTrajectory(const std::string& path, const std::vector<StampedPose>& samples) {
   std::ofstream out(path);
   if (!out) throw InputError(path, "cannot open trajectory file for writing");
   out << "# timestamp tx ty tz qx qy qz qw\n";
-  char buf[256];
   for (const auto& p : samples) {
-    const auto& q = p.q_world_camera;
-    std::snprintf(buf, sizeof(buf), "%.6f %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", p.timestamp,
-                  p.t_world_camera.x(), p.t_world_camera.y(), p.t_world_camera.z(), q.x(), q.y(),
-                  q.z(), q.w());
-    out << buf;
+    out << TumTrajectoryLine(p.timestamp, p.t_world_camera, p.q_world_camera);
   }
   if (!out) throw InputError(path, "write failed");
 }

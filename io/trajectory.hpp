@@ -42,6 +42,16 @@ struct InterpolatedPose {
 /// between the two samples bracketing `t`. No pose before the first or after the last sample.
 InterpolatedPose InterpolatePose(const Trajectory& trajectory, double t);
 
+/// One TUM trajectory line "timestamp tx ty tz qx qy qz qw\n" of a camera-to-world pose (the
+/// format WriteTumTrajectory writes).
+std::string TumTrajectoryLine(double timestamp, const Eigen::Vector3d& t_world_camera,
+                              const Eigen::Quaterniond& q_world_camera);
+/// The same for a camera-to-world isometry.
+inline std::string TumTrajectoryLine(double timestamp, const Eigen::Isometry3d& T_world_camera) {
+  return TumTrajectoryLine(timestamp, T_world_camera.translation(),
+                           Eigen::Quaterniond(T_world_camera.linear()));
+}
+
 /// Writes `samples` as a TUM trajectory file. Throws InputError when it cannot be written.
 void WriteTumTrajectory(const std::string& path, const std::vector<StampedPose>& samples);
 
