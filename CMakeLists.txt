@@ -11,6 +11,7 @@ option(STRUX_WITH_ONNX "Build the ONNX segmentation backend (OpenCV dnn)" ON)
 option(STRUX_WITH_SLAM "Build the RGB-D keyframe SLAM (strux slam; needs Ceres)" ON)
 option(STRUX_BUILD_BENCH "Build strux-bench with the Open3D / PCL / OpenCV peers" OFF)
 option(BUILD_TESTING "Build the tests" ON)
+option(STRUX_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang; instruments all libraries)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -29,6 +30,10 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 if(STRUX_WITH_SLAM)
   find_package(Ceres 2 REQUIRED)
+endif()
+
+if(STRUX_BUILD_FUZZERS)
+  include(fuzz/fuzz_flags.cmake)
 endif()
 
 # The core library, in dependency order (each layer only uses the ones above it).
@@ -58,9 +63,39 @@ if(STRUX_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
+# The Python module (python/, docs/python.md): on when Debian's python3 and pybind11 are found.
+set(STRUX_PYTHON_EXECUTABLE "/usr/bin/python3" CACHE FILEPATH
+    "Python interpreter of the module and its tests (Debian's python3, with numpy)")
+set(Python3_EXECUTABLE "${STRUX_PYTHON_EXECUTABLE}")
+find_package(Python3 QUIET COMPONENTS Interpreter Development.Module)
+if(Python3_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+if(Python3_FOUND AND pybind11_FOUND)
+  set(STRUX_PYTHON_DEFAULT ON)
+else()
+  set(STRUX_PYTHON_DEFAULT OFF)
+endif()
+option(STRUX_WITH_PYTHON "Build the strux Python module (needs python3-dev and pybind11-dev)"
+       ${STRUX_PYTHON_DEFAULT})
+if(STRUX_WITH_PYTHON)
+  if(NOT (Python3_FOUND AND pybind11_FOUND))
+    message(FATAL_ERROR "STRUX_WITH_PYTHON is ON but ${STRUX_PYTHON_EXECUTABLE} (with its "
+                        "headers) or pybind11 was not found: install python3-dev pybind11-dev "
+                        "(scripts/setup.sh does) or pass -DSTRUX_WITH_PYTHON=OFF.")
+  endif()
+  add_subdirectory(python)
+endif()
+if(STRUX_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
+
 if(BUILD_TESTING)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+  if(STRUX_WITH_PYTHON)
+    add_subdirectory(tests/python)
+  endif()
 endif()

@@ -5,7 +5,8 @@
 # apps-internal and linked by the tool and by tests/apps.
 strux_add_library(NAME apps
                   SOURCES config_loading.cpp option_parsing.cpp segmenter_factory.cpp progress.cpp
-                          detect_io.cpp components_run.cpp map_run.cpp
+                          detect_io.cpp components_run.cpp map_run.cpp output_staging.cpp
+                          run_interrupt.cpp
                   PUBLIC_DEPS strux::io strux::pipeline strux::labels CLI11::CLI11
                               Threads::Threads)
 if(TARGET strux::onnx)

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,6 +25,8 @@
 #include "apps/config_loading.hpp"
 #include "apps/detect_io.hpp"
 #include "apps/map_run.hpp"
+#include "apps/output_staging.hpp"
+#include "apps/run_interrupt.hpp"
 #include "apps/segmenter_factory.hpp"
 #include "eval/frame_eval.hpp"
 #include "eval/map_eval.hpp"
@@ -153,11 +156,12 @@ std::string Count(int n, const char* one, const char* many) {
 }
 
 /// Maps the sequence `dir` as `strux map --segmenter labels` does, into `map_dir`, and prints the
-/// map against the ground truth (the metric of `strux eval map`).
+/// map against the ground truth (the metric of `strux eval map`); `shown_map_dir` is the folder
+/// the map will be in once published.
 void RunDemoMap(const io::Dataset& dataset, const std::vector<size_t>& frames,
                 const pipeline::PipelineConfig& pcfg, const SegmenterOptions& seg,
                 const std::string& dir, const std::string& map_dir,
-                const synth::GroundTruthScene& gt, bool kept) {
+                const std::string& shown_map_dir, const synth::GroundTruthScene& gt, bool kept) {
   const MapRunSummary map = RunMap(dataset, frames, pcfg, seg, map_dir, /*quiet=*/true);
   const eval::MapEvalConfig mcfg;  // the defaults of `strux eval map`
   const eval::MapSequenceResult res = eval::EvaluateMapSequence(dir, map_dir, mcfg);
@@ -166,7 +170,8 @@ void RunDemoMap(const io::Dataset& dataset, const std::vector<size_t>& frames,
   std::printf(
       "\nmap (as strux map --segmenter labels) -> %s: %zu frames mapped, %d keyframes; mapping "
       "%.2f ms/frame (median), rooms + scene graph %.1f ms\n",
-      map_dir.c_str(), map.frames_mapped, map.nodes.keyframe, map.median_map_ms, map.graph_ms);
+      shown_map_dir.c_str(), map.frames_mapped, map.nodes.keyframe, map.median_map_ms,
+      map.graph_ms);
   std::printf(
       "  components: %d (%s, %s) for %d ground-truth planes seen (as strux eval map: >= %d px in "
       ">= %d frames): P %.3f  R %.3f  F1 %.3f   (TP %d, FN %d, FP %d)\n",
@@ -184,7 +189,7 @@ void RunDemoMap(const io::Dataset& dataset, const std::vector<size_t>& frames,
       res.corridors.tp + res.corridors.fn, mcfg.min_room_iou, res.rooms.tp,
       res.rooms.tp + res.rooms.fn, res.corridors.tp, res.corridors.tp + res.corridors.fn);
   if (kept) {
-    std::printf("  3D scene graph: open %s in a browser\n", map.viewer_path.c_str());
+    std::printf("  3D scene graph: open %s/viewer.html in a browser\n", shown_map_dir.c_str());
   } else {
     std::printf(
         "  3D scene graph: run with --keep or --out DIR, then open DIR/map/viewer.html in a "
@@ -228,14 +233,20 @@ void RunDemo(const DemoOptions& o) {
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
   const auto t0 = Clock::now();
   if (o.frames < 1) throw std::runtime_error("--frames must be >= 1");
-  // 1. Render the sequence (with label_pred/ and confidence/: the simulated segmenter).
+  // 1. Render the sequence (with label_pred/ and confidence/: the simulated segmenter). With
+  // --out everything goes to a staging folder in it, published when the demo has succeeded.
   std::string dir = o.out_dir;
   const bool temporary = dir.empty();
+  std::optional<OutputStaging> staging;
   if (temporary) {
     std::string tmpl = (fs::temp_directory_path() / "strux-demo-XXXXXX").string();
     if (!mkdtemp(tmpl.data())) throw std::runtime_error("strux demo: cannot create a temp folder");
     dir = tmpl;
+  } else {
+    staging.emplace(o.out_dir, std::vector<std::string>{});
+    dir = staging->dir();
   }
+  const std::string shown_dir = temporary ? dir : o.out_dir;  // where the outputs end up
   synth::SynthConfig cfg;
   cfg.seed = o.seed;
   cfg.trajectory.frames = o.frames;
@@ -256,8 +267,9 @@ void RunDemo(const DemoOptions& o) {
       "strux demo: rendering %d frames at %.0f Hz of the '%s' preset (seed %llu, seg-noise %s) "
       "into %s\n",
       o.frames, o.rate_hz, o.preset.c_str(), static_cast<unsigned long long>(o.seed),
-      o.seg_noise.c_str(), dir.c_str());
-  const auto summary = synth::WriteSynthSequence(synth::MakePreset(o.preset, o.seed), cfg, dir);
+      o.seg_noise.c_str(), shown_dir.c_str());
+  const auto summary = synth::WriteSynthSequence(synth::MakePreset(o.preset, o.seed), cfg, dir,
+                                                 [](size_t, size_t) { ThrowIfInterrupted(); });
   std::printf(
       "  %zu surfaces, %zu building components, %zu rooms; render %.2f ms/frame "
       "(median), sequence written in %.2f s\n",
@@ -280,7 +292,8 @@ void RunDemo(const DemoOptions& o) {
   std::printf(
       "  %s; strux detect --segmenter labels --labels label_pred --confidence confidence "
       "(detector %s) -> %s\n\n",
-      dataset->Describe().c_str(), ToString(pcfg.detector.method).c_str(), pred_dir.c_str());
+      dataset->Describe().c_str(), ToString(pcfg.detector.method).c_str(),
+      (shown_dir + "/pred").c_str());
   std::vector<size_t> all(dataset->size());
   for (size_t i = 0; i < all.size(); ++i) all[i] = i;
   eval::FrameEvalConfig ecfg;  // the defaults of `strux eval frames`
@@ -292,15 +305,20 @@ void RunDemo(const DemoOptions& o) {
   const eval::SequenceResult seq = eval::EvaluateSynthSequence(dir, pred_dir, ecfg);
   PrintDetectSummary(run, scoring, seq, ecfg);
   if (scoring.kept == 0) {
-    if (!cleanup.active) std::printf("sequence and strux detect output kept in %s\n", dir.c_str());
+    if (temporary && !cleanup.active)
+      std::printf("sequence and strux detect output kept in %s\n", dir.c_str());
     throw std::runtime_error("strux demo: the pipeline found no wall or floor component");
   }
 
   // 4. The building map and 3D scene graph of the same frames.
-  RunDemoMap(*dataset, all, pcfg, seg, dir, dir + "/map", gt, !cleanup.active);
+  RunDemoMap(*dataset, all, pcfg, seg, dir, dir + "/map", shown_dir + "/map", gt, !cleanup.active);
+  std::string note;
+  if (staging) note = staging->Commit().Describe();
   std::printf("demo total %.2f s\n", Ms(t0, Clock::now()) / 1000.0);
-  if (!cleanup.active)
-    std::printf("sequence, strux detect output (pred/) and map (map/) kept in %s\n", dir.c_str());
+  if (!cleanup.active) {
+    std::printf("sequence, strux detect output (pred/) and map (map/) kept in %s%s\n",
+                shown_dir.c_str(), note.c_str());
+  }
 }
 
 }  // namespace

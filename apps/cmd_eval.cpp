@@ -18,6 +18,7 @@
 #include "apps/commands.hpp"
 
 #ifdef STRUX_HAS_EVAL
+#include "eval/eval_plot.hpp"
 #include "eval/floor_eval.hpp"
 #include "eval/synth_eval.hpp"
 #include "eval/trajectory_eval.hpp"
@@ -37,6 +38,7 @@ struct EvalOptions {
   std::vector<std::string> pred;
   std::string csv;
   std::string json;
+  std::string plot_dir;  // --plot DIR: per_class.png and timeline.png
   double angle_tol_deg = 10.0;
   double offset_tol_m = 0.10;
   double min_coverage = 0.30;
@@ -121,6 +123,10 @@ void RunEvalFrames(const EvalOptions& o) {
   std::fputs(eval::FormatTable(results).c_str(), stdout);
   if (!o.csv.empty()) WriteText(o.csv, eval::FormatCsv(results));
   if (!o.json.empty()) WriteText(o.json, eval::FormatJson(results));
+  if (!o.plot_dir.empty()) {
+    for (const std::string& path : eval::WriteFramePlots(results, o.plot_dir))
+      std::printf("wrote %s\n", path.c_str());
+  }
 }
 
 void RunEvalMap(const MapEvalOptions& o) {
@@ -310,6 +316,9 @@ void RegisterEval(CLI::App& app) {
       ->required();
   frames->add_option("--csv", o->csv, "Also write the table as CSV");
   frames->add_option("--json", o->json, "Also write the table as JSON");
+  frames->add_option("--plot", o->plot_dir,
+                     "Also draw PNG charts into DIR: per_class.png (precision, recall, F1 per "
+                     "class) and timeline.png (found / missed / false positives per frame)");
   frames->add_option("--angle-tol-deg", o->angle_tol_deg, "Max normal angle of a TP, degrees");
   frames->add_option("--offset-tol-m", o->offset_tol_m, "Max offset difference of a TP, metres");
   frames->add_option("--min-coverage", o->min_coverage,

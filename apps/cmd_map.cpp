@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -18,6 +19,7 @@
 #include "apps/detect_io.hpp"
 #include "apps/map_run.hpp"
 #include "apps/option_parsing.hpp"
+#include "apps/output_staging.hpp"
 #include "apps/segmenter_factory.hpp"
 #include "io/dataset.hpp"
 #include "io/posed_dataset.hpp"
@@ -46,9 +48,11 @@ pipeline::PipelineConfig PipelineConfigOf(const std::string& path) {
 #endif
 }
 
-/// `--poses slam`: runs `strux slam` (without its own map) into `o.out_dir` and returns the
+/// `--poses slam`: runs `strux slam` (without its own map) into the staging folder and prints
+/// its summary (with the final paths) through `print` once the run is published. Returns the
 /// trajectory it wrote.
-std::string SlamPoses(const MapOptions& o) {
+std::string SlamPoses(const MapOptions& o, const OutputStaging& staging,
+                      std::function<void(const OutputStaging&)>& print) {
 #ifdef STRUX_HAS_CMD_SLAM
   const std::unique_ptr<io::Dataset> dataset =
       io::OpenDataset(o.data.dataset, ReaderOptions(o.data, /*load_color=*/true));
@@ -56,11 +60,13 @@ std::string SlamPoses(const MapOptions& o) {
   run.sync = o.seg.sync;
   run.quiet = o.quiet;
   const SlamRunSummary sum = RunSlam(*dataset, SelectFrames(o.data, dataset->size()),
-                                     LoadSlamConfigs(o.config_path), o.seg, run, o.out_dir);
-  if (!o.quiet) PrintSlamSummary(sum);
+                                     LoadSlamConfigs(o.config_path), o.seg, run, staging.dir());
+  print = [sum](const OutputStaging& s) { PrintSlamSummary(FinalPaths(sum, s)); };
   return sum.trajectory_path;
 #else
   (void)o;
+  (void)staging;
+  (void)print;
   throw std::runtime_error("--poses slam: this strux was built without the SLAM (STRUX_WITH_SLAM)");
 #endif
 }
@@ -69,15 +75,22 @@ void RunMapCommand(MapOptions o) {
   if (o.seg.segmenter.empty()) o.seg.segmenter = "none";  // geometry only unless asked
   if (o.poses.empty())
     throw std::runtime_error("--poses: expected 'gt', 'slam' or a TUM trajectory file");
-  if (o.poses == "slam") o.poses = SlamPoses(o);
   const io::DatasetOptions dopt = ReaderOptions(o.data, o.seg.segmenter == "onnx");
   const pipeline::PipelineConfig cfg = PipelineConfigOf(o.config_path);
+  // Every output (with --poses slam the SLAM's too) goes to a staging folder in DIR and is
+  // published at the end, all together.
+  OutputStaging staging(o.out_dir, AllOutputKinds(kPerFrameOutputs, kMapOutputs));
+  std::function<void(const OutputStaging&)> print_slam = [](const OutputStaging&) {};
+  if (o.poses == "slam") o.poses = SlamPoses(o, staging, print_slam);
   std::unique_ptr<io::Dataset> dataset = io::OpenDataset(o.data.dataset, dopt);
   if (o.poses != "gt") dataset = io::WithTrajectory(std::move(dataset), o.poses);
   const std::vector<size_t> selected = SelectFrames(o.data, dataset->size());
   io::CheckPoseCount(*dataset, selected.size());
-  const MapRunSummary sum = RunMap(*dataset, selected, cfg, o.seg, o.out_dir, o.quiet);
-  if (!o.quiet) PrintMapSummary(sum);
+  const MapRunSummary sum = RunMap(*dataset, selected, cfg, o.seg, staging.dir(), o.quiet);
+  const CommitReport report = staging.Commit();
+  if (o.quiet) return;
+  print_slam(staging);
+  PrintMapSummary(FinalPaths(sum, staging), report.Describe());
 }
 
 }  // namespace

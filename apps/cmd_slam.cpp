@@ -10,6 +10,7 @@
 #include "apps/commands.hpp"
 #include "apps/map_run.hpp"
 #include "apps/option_parsing.hpp"
+#include "apps/output_staging.hpp"
 #include "apps/segmenter_factory.hpp"
 #include "apps/slam_run.hpp"
 #include "io/posed_dataset.hpp"
@@ -39,13 +40,22 @@ void RunSlamCommand(SlamOptions o) {
   run.constraints = o.constraints == "on";
   run.sync = o.seg.sync;
   run.quiet = o.quiet;
-  const SlamRunSummary sum = RunSlam(*dataset, selected, cfg, o.seg, run, o.out_dir);
-  if (!o.quiet) PrintSlamSummary(sum);
-  if (o.no_map) return;
+  // The trajectory files and the map go to a staging folder in DIR, published together at the
+  // end; a --no-map run removes an earlier map (it was built on the earlier trajectory).
+  OutputStaging staging(o.out_dir, AllOutputKinds(kSlamOutputs, kPerFrameOutputs, kMapOutputs));
+  const SlamRunSummary sum = RunSlam(*dataset, selected, cfg, o.seg, run, staging.dir());
+  if (o.no_map) {
+    const CommitReport report = staging.Commit();
+    if (!o.quiet) PrintSlamSummary(FinalPaths(sum, staging), report.Describe());
+    return;
+  }
   std::unique_ptr<io::Dataset> posed =
       io::WithTrajectory(io::OpenDataset(o.data.dataset, dopt), sum.trajectory_path);
-  const MapRunSummary map = RunMap(*posed, selected, cfg.pipeline, o.seg, o.out_dir, o.quiet);
-  if (!o.quiet) PrintMapSummary(map);
+  const MapRunSummary map = RunMap(*posed, selected, cfg.pipeline, o.seg, staging.dir(), o.quiet);
+  const CommitReport report = staging.Commit();
+  if (o.quiet) return;
+  PrintSlamSummary(FinalPaths(sum, staging));
+  PrintMapSummary(FinalPaths(map, staging), report.Describe());
 }
 
 }  // namespace

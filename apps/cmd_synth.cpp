@@ -11,6 +11,8 @@
 #include <string>
 
 #include "apps/commands.hpp"
+#include "apps/output_staging.hpp"
+#include "apps/run_interrupt.hpp"
 #include "synth/presets.hpp"
 #include "synth/scene_io.hpp"
 #include "synth/sequence.hpp"
@@ -94,12 +96,18 @@ void RunSynth(const SynthOptions& o, const CLI::App& cmd) {
   ApplyCameraAndBias(o, cmd, cfg.render);
   ApplyColorNoise(o, cmd, cfg.render);
   const auto progress = [&](size_t done, size_t total) {
+    ThrowIfInterrupted();  // SIGINT / SIGTERM: stop between frames
     if (!o.quiet && (done % 30 == 0 || done == total)) {
       std::fprintf(stderr, "\rstrux synth: %zu/%zu frames", done, total);
       if (done == total) std::fputc('\n', stderr);
     }
   };
-  const auto s = synth::WriteSynthSequence(desc, cfg, o.out_dir, progress);
+  // All or nothing, as the other commands' outputs (docs/cli.md, "Outputs"): rendered into a
+  // staging folder in --out and published when complete (--no-seg removes earlier seg images).
+  OutputStaging staging(o.out_dir, {"label_pred", "confidence", "drifted"});
+  auto s = synth::WriteSynthSequence(desc, cfg, staging.dir(), progress);
+  staging.Commit();
+  s.dir = staging.Final(s.dir);
   std::printf(
       "wrote %zu frames of '%s' (seed %llu) to %s: %zu surfaces, %zu components, "
       "%zu rooms; median render %.2f ms/frame, total %.2f s\n",
@@ -206,10 +214,13 @@ void RegisterSynth(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--cy", opts->config.render.cy, "Principal point y, pixels")
       ->capture_default_str();
+  // Bounded so that a typo cannot allocate gigabytes of frame buffers (depth, colour, labels).
   cmd->add_option("--width", opts->config.render.width, "Image width, pixels")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(1, 8192));
   cmd->add_option("--height", opts->config.render.height, "Image height, pixels")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(1, 8192));
   cmd->add_option("--hfov-deg", opts->hfov_deg,
                   "Horizontal field of view, degrees: fx = fy = (W/2)/tan(hfov/2), principal "
                   "point at the centre (square pixels; the vertical FOV follows from W x H)")

@@ -15,16 +15,23 @@
 #include "apps/option_parsing.hpp"
 #include "apps/progress.hpp"
 #include "io/config_yaml.hpp"
+#include "io/overlay.hpp"
 
 namespace strux::apps {
 
-void PrintComponentsSummary(const ComponentsRunSummary& sum) {
+ComponentsRunSummary FinalPaths(ComponentsRunSummary sum, const OutputStaging& staging) {
+  for (std::string* p : {&sum.planes_path, &sum.components_path, &sum.config_path})
+    *p = staging.Final(*p);
+  return sum;
+}
+
+void PrintComponentsSummary(const ComponentsRunSummary& sum, const std::string& note) {
   std::printf(
       "strux detect: %zu frames (%zu skipped), %zu walls + %zu floors; median %.2f ms/frame "
-      "pipeline without segmenter, %.2f ms segmenter; %.1f frames/s end-to-end -> %s, %s\n",
+      "pipeline without segmenter, %.2f ms segmenter; %.1f frames/s end-to-end -> %s, %s%s\n",
       sum.frames, sum.skipped, sum.walls, sum.floors, sum.median_pipeline_ms, sum.median_segment_ms,
       sum.wall_s > 0 ? sum.frames / sum.wall_s : 0.0, sum.planes_path.c_str(),
-      sum.components_path.c_str());
+      sum.components_path.c_str(), note.c_str());
 }
 
 ComponentsRunSummary RunComponentsDetect(const io::Dataset& dataset,
@@ -46,10 +53,16 @@ ComponentsRunSummary RunComponentsDetect(const io::Dataset& dataset,
                               "# strux detect --dataset " + dataset.Describe() + " --segmenter " +
                                   o.segmenter + "\n" + io::ConfigToYaml(cfg));
   Progress progress(!quiet && ::isatty(::fileno(stderr)) == 1, selected);
-  DatasetSource source(dataset, selected, [&progress](const std::string& w) { progress.Warn(w); });
-  std::vector<pipeline::ResultSink*> sinks{&planes, &components, &progress};
+  const auto warn = [&progress](const std::string& w) { progress.Warn(w); };
+  DatasetSource source(dataset, selected, warn);
+  // DIR/contact.png: thumbnails of an evenly spaced sample of the selected frames, kept as they
+  // come (memory bounded by the sample).
+  io::OverlaySink contact(out_dir, /*write_overlays=*/false,
+                          io::ContactSample(selected, io::OverlayConfig{}.contact_frames));
+  std::vector<pipeline::ResultSink*> sinks{&planes, &components, &progress, &contact};
   sinks.insert(sinks.end(), extra_sinks.begin(), extra_sinks.end());
-  pipeline::Runtime runtime(pipe, seg.segmenter.get(), sinks);
+  // A bad label, confidence or instance image skips its frame, as a bad depth image does.
+  pipeline::Runtime runtime(pipe, seg.segmenter.get(), sinks, {}, SkipBadFrames(warn));
   const auto t0 = std::chrono::steady_clock::now();
   RunToEnd(runtime, source, o.sync);
   progress.Finish();
@@ -60,8 +73,9 @@ ComponentsRunSummary RunComponentsDetect(const io::Dataset& dataset,
   sum.planes_path = planes.Commit();
   sum.components_path = components.Commit();
   sum.config_path = config_file.Commit();
+  contact.WriteContactSheet("strux detect: " + dataset.Describe());
   sum.frames = components.pipeline_ms().size();
-  sum.skipped = source.skipped();
+  sum.skipped = source.skipped() + runtime.skipped();
   sum.walls = components.walls();
   sum.floors = components.floors();
   sum.median_pipeline_ms = MedianOf(components.pipeline_ms());

@@ -2,12 +2,14 @@
 /// \file components_run.hpp
 /// The components run of `strux detect --segmenter ...` (and `strux demo`): the whole pipeline
 /// on the pipeline runtime over the selected frames of a dataset, writing DIR/planes.jsonl,
-/// DIR/components.jsonl, DIR/masks/ and DIR/pipeline_config.yaml. Apps-internal.
+/// DIR/components.jsonl, DIR/masks/ and DIR/pipeline_config.yaml. The commands give it their
+/// staging folder (apps/output_staging.hpp) as DIR. Apps-internal.
 
 #include <cstddef>
 #include <string>
 #include <vector>
 
+#include "apps/output_staging.hpp"
 #include "apps/segmenter_factory.hpp"
 #include "io/dataset.hpp"
 #include "strux/pipeline/pipeline.hpp"
@@ -39,7 +41,11 @@ ComponentsRunSummary RunComponentsDetect(
     const SegmenterOptions& o, const std::string& out_dir, bool quiet,
     const std::vector<pipeline::ResultSink*>& extra_sinks = {});
 
-/// Prints the one-line summary of `strux detect --segmenter ...` on stdout.
-void PrintComponentsSummary(const ComponentsRunSummary& sum);
+/// `sum` with its file paths in `staging`'s folder replaced by their final paths.
+ComponentsRunSummary FinalPaths(ComponentsRunSummary sum, const OutputStaging& staging);
+
+/// Prints the one-line summary of `strux detect --segmenter ...` on stdout; `note` (e.g.
+/// CommitReport::Describe()) ends the line.
+void PrintComponentsSummary(const ComponentsRunSummary& sum, const std::string& note = "");
 
 }  // namespace strux::apps

@@ -1,5 +1,6 @@
 /// \file detect_io.cpp
-/// DatasetSource, the planes/components sinks, PendingTextFile, RunToEnd and MedianOf.
+/// DatasetSource, the planes/components sinks, PendingTextFile, SkipBadFrames, RunToEnd and
+/// MedianOf.
 #include "apps/detect_io.hpp"
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <fstream>
 #include <utility>
 
+#include "apps/run_interrupt.hpp"
 #include "io/components_writer.hpp"
 
 namespace strux::apps {
@@ -18,7 +20,7 @@ DatasetSource::DatasetSource(const io::Dataset& dataset, std::vector<size_t> ind
 }
 
 std::optional<RgbdFrame> DatasetSource::Next() {
-  while (next_ < indices_.size()) {
+  while (next_ < indices_.size() && InterruptSignal() == 0) {
     const size_t i = indices_[next_++];
     try {
       return dataset_.Read(i);
@@ -68,6 +70,15 @@ PendingTextFile::PendingTextFile(const std::string& dir, const std::string& name
   if (!out) throw io::InputError(file_.partial_path(), "cannot write");
 }
 
+pipeline::SkipFramePolicy SkipBadFrames(DatasetSource::WarningFn warn) {
+  return [warn = std::move(warn)](const RgbdFrame& frame, const std::exception& error) {
+    if (dynamic_cast<const io::BadFrameError*>(&error) == nullptr) return false;
+    warn("strux detect: warning: skipping frame " + std::to_string(frame.index) + ": " +
+         error.what());
+    return true;
+  };
+}
+
 void RunToEnd(pipeline::Runtime& runtime, pipeline::FrameSource& source, bool sync) {
   if (sync) {
     while (runtime.SpinOnce(source)) {
@@ -75,6 +86,7 @@ void RunToEnd(pipeline::Runtime& runtime, pipeline::FrameSource& source, bool sy
   } else {
     runtime.Spin(source);
   }
+  ThrowIfInterrupted();
 }
 
 double MedianOf(std::vector<double> v) {

@@ -19,7 +19,8 @@
 namespace strux::apps {
 
 /// Reads the selected frames of a dataset in order, skipping bad frames (io::BadFrameError)
-/// with a warning.
+/// with a warning. Ends the sequence early once SIGINT or SIGTERM was recorded
+/// (apps/run_interrupt.hpp), so the runtime stops after the frames in flight.
 class DatasetSource final : public pipeline::FrameSource {
  public:
   /// Receives one warning line (without the newline), on the thread that reads frames.
@@ -28,7 +29,7 @@ class DatasetSource final : public pipeline::FrameSource {
   /// frame gives the line "strux detect: warning: skipping frame I: ERROR" to `warn`, by default
   /// printed on stderr.
   DatasetSource(const io::Dataset& dataset, std::vector<size_t> indices, WarningFn warn = {});
-  /// The next readable selected frame, or std::nullopt after the last one.
+  /// The next readable selected frame, or std::nullopt after the last one (or on a signal).
   std::optional<RgbdFrame> Next() override;
   /// Frames skipped so far.
   size_t skipped() const { return skipped_; }
@@ -101,8 +102,15 @@ class PendingTextFile {
   io::JsonlWriter file_;
 };
 
+/// The runtime's policy for a segmenter exception (pipeline::SkipFramePolicy): an
+/// io::BadFrameError (a missing, corrupt or mis-sized label, confidence or instance image) skips
+/// the frame with the warning "strux detect: warning: skipping frame I: ERROR" to `warn`, as
+/// DatasetSource does for a bad depth frame; any other exception fails the run.
+pipeline::SkipFramePolicy SkipBadFrames(DatasetSource::WarningFn warn);
+
 /// Runs `runtime` over the whole `source`: threaded (Runtime::Spin), or on this thread
-/// (Runtime::SpinOnce until the end) when `sync`. The output is the same.
+/// (Runtime::SpinOnce until the end) when `sync`. The output is the same. Throws Interrupted
+/// (apps/run_interrupt.hpp) when a signal ended the source early.
 void RunToEnd(pipeline::Runtime& runtime, pipeline::FrameSource& source, bool sync);
 
 /// The median of `v` (the upper one for an even size); 0 for an empty `v`.

@@ -5,9 +5,11 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <utility>
 
 #include "apps/detect_io.hpp"
 #include "apps/option_parsing.hpp"
+#include "apps/run_interrupt.hpp"
 #include "io/scene_graph_io.hpp"
 #include "io/viewer_html.hpp"
 #include "strux/pipeline/building_map.hpp"
@@ -79,16 +81,25 @@ MapRunSummary RunMap(const io::Dataset& dataset, const std::vector<size_t>& sele
                  sum.frames_mapped == 0 ? " (the map is empty)" : "");
   }
   sum.median_map_ms = MedianOf(map.add_ms());
+  ThrowIfInterrupted();
   const auto t0 = std::chrono::steady_clock::now();
   const scene_graph::SceneGraph graph = map.BuildGraph();
   sum.graph_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   CountGraph(graph, sum);
+  ThrowIfInterrupted();
   WriteExports(graph, map, "strux map: " + dataset.Describe(), out_dir, sum);
   return sum;
 }
 
-void PrintMapSummary(const MapRunSummary& sum) {
+MapRunSummary FinalPaths(MapRunSummary sum, const OutputStaging& staging) {
+  sum.run = FinalPaths(std::move(sum.run), staging);
+  for (std::string* p : {&sum.scene_graph_path, &sum.graphml_path, &sum.ply_path, &sum.viewer_path})
+    *p = staging.Final(*p);
+  return sum;
+}
+
+void PrintMapSummary(const MapRunSummary& sum, const std::string& note) {
   std::printf(
       "strux map: %zu frames mapped (%zu without pose, %zu skipped); %d walls + %d floors, %d "
       "rooms, %d corridors, %d doors, %d keyframes, %d storeys\n",
@@ -99,8 +110,9 @@ void PrintMapSummary(const MapRunSummary& sum) {
       "rooms + scene graph %.1f ms once; %.1f frames/s end-to-end\n",
       sum.run.median_pipeline_ms, sum.run.median_segment_ms, sum.median_map_ms, sum.graph_ms,
       sum.run.wall_s > 0 ? sum.run.frames / sum.run.wall_s : 0.0);
-  std::printf("  -> %s, %s, %s, %s, %s\n", sum.scene_graph_path.c_str(), sum.graphml_path.c_str(),
-              sum.ply_path.c_str(), sum.viewer_path.c_str(), sum.run.components_path.c_str());
+  std::printf("  -> %s, %s, %s, %s, %s%s\n", sum.scene_graph_path.c_str(), sum.graphml_path.c_str(),
+              sum.ply_path.c_str(), sum.viewer_path.c_str(), sum.run.components_path.c_str(),
+              note.c_str());
 }
 
 }  // namespace strux::apps

@@ -2,7 +2,8 @@
 /// \file map_run.hpp
 /// The run of `strux map` (and of `strux demo`'s map): the components run of `strux detect`
 /// with the building map as one more result sink, then the scene graph and its exports
-/// (scene_graph.json, scene_graph.graphml, map.ply, viewer.html). Apps-internal.
+/// (scene_graph.json, scene_graph.graphml, map.ply, viewer.html). The commands give it their
+/// staging folder (apps/output_staging.hpp) as DIR. Apps-internal.
 
 #include <cstddef>
 #include <string>
@@ -34,13 +35,17 @@ struct MapRunSummary {
 /// DIR/scene_graph.json, DIR/scene_graph.graphml, DIR/map.ply and DIR/viewer.html (each
 /// all-or-nothing) next to the outputs of RunComponentsDetect. Up is minus the gravity of
 /// `o.gravity` or of the dataset, else estimated per frame. A sequence without any posed
-/// frame gives an empty, valid graph and a warning. Throws as RunComponentsDetect does.
+/// frame gives an empty, valid graph and a warning. Throws as RunComponentsDetect does, and
+/// Interrupted (apps/run_interrupt.hpp) after a signal.
 MapRunSummary RunMap(const io::Dataset& dataset, const std::vector<size_t>& selected,
                      const pipeline::PipelineConfig& cfg, const SegmenterOptions& o,
                      const std::string& out_dir, bool quiet);
 
+/// `sum` with its file paths in `staging`'s folder replaced by their final paths.
+MapRunSummary FinalPaths(MapRunSummary sum, const OutputStaging& staging);
+
 /// Prints the summary of `strux map` on stdout (components, rooms, corridors, doors, ms per
-/// frame per stage, files).
-void PrintMapSummary(const MapRunSummary& sum);
+/// frame per stage, files); `note` (e.g. CommitReport::Describe()) ends the files line.
+void PrintMapSummary(const MapRunSummary& sum, const std::string& note = "");
 
 }  // namespace strux::apps

@@ -15,6 +15,17 @@
 
 namespace strux::apps {
 
+/// Largest --stride accepted (a million frames is over nine hours at 30 Hz).
+inline constexpr size_t kMaxStride = 1000000;
+
+/// CLI11 check of an option's text: a decimal integer in [lo, hi]. Its message, after CLI11's
+/// "--option: ", is "must be an integer in LO..HI (got 'TEXT')".
+CLI::Validator IntegerInRange(long long lo, long long hi);
+
+/// CLI11 check of an option's text: a finite number > lo ("must be a finite number > LO (got
+/// 'TEXT')"); rejects nan and inf, which CLI11's own range checks let through.
+CLI::Validator FiniteAbove(double lo);
+
 /// The dataset options of `strux detect` and `strux map`.
 struct DatasetCliOptions {
   std::string dataset;       ///< --dataset KIND:DIR.
@@ -44,7 +55,7 @@ std::vector<double> ParseNumberList(const std::string& option, const std::string
 Eigen::Vector3d ParseGravity(const std::string& text);
 
 /// Parses --intrinsics "fx,fy,cx,cy" (pixels); throws std::runtime_error naming the option
-/// unless it is exactly four numbers.
+/// unless it is exactly four numbers with fx, fy >= 1 and cx, cy >= 0.
 Eigen::Vector4d ParseIntrinsics(const std::string& text);
 
 /// The half-open frame range [first, last) of --frames "A:B", "A:", ":B" or ":" (B clipped to

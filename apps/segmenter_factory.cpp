@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "apps/option_parsing.hpp"
 #include "backends/labels/class_map_yaml.hpp"
 #include "backends/labels/labels_segmenter.hpp"
 #ifdef STRUX_HAS_ONNX_BACKEND
@@ -67,7 +68,7 @@ void AddSegmenterOptions(CLI::App* sub, SegmenterOptions& o) {
                   "unposed frames); default: the dataset's, else estimated per frame");
   sub->add_option("--camera-height", o.camera_height_m,
                   "Camera height above the floor, metres (default: lowest floor seen)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(FiniteAbove(0.0));
   sub->add_flag("--no-masks", o.no_masks, "Do not write DIR/masks/<frame>.png");
   sub->add_flag("--sync", o.sync, "Run the stages on one thread (same output, slower)");
 }

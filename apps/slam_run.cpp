@@ -5,13 +5,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 
 #include "apps/config_loading.hpp"
 #include "apps/detect_io.hpp"
 #include "apps/progress.hpp"
+#include "apps/run_interrupt.hpp"
 #include "io/config_yaml.hpp"
+#include "io/errors.hpp"
 #include "io/trajectory.hpp"
 
 namespace strux::apps {
@@ -69,6 +72,30 @@ void Summarise(const std::vector<pipeline::SlamFrameReport>& reports,
   sum.loops = static_cast<size_t>(rt.mapping_stats().loops);
 }
 
+/// The per-frame pipeline's result on keyframe `f`; a bad label, confidence or instance image
+/// (io::BadFrameError) gives a result without planes and a warning, as the detect runs skip it.
+pipeline::FrameResult KeyframeComponents(pipeline::Pipeline& pipe, semantics::Segmenter* segmenter,
+                                         const RgbdFrame& f,
+                                         const std::function<void(const std::string&)>& warn) {
+  semantics::LabelMap labels;
+  if (segmenter != nullptr) {
+    try {
+      labels = segmenter->Segment(f);
+    } catch (const io::BadFrameError& e) {
+      warn("strux slam: warning: no walls or floors from keyframe " + std::to_string(f.index) +
+           ": " + e.what());
+      pipeline::FrameResult empty;
+      empty.frame_index = f.index;
+      empty.timestamp = f.timestamp;
+      empty.T_world_camera = f.T_world_camera;
+      empty.width = f.depth.width();
+      empty.height = f.depth.height();
+      return empty;
+    }
+  }
+  return pipe.ProcessFrame(f, labels);
+}
+
 }  // namespace
 
 SlamConfigs LoadSlamConfigs(const std::string& path) {
@@ -108,15 +135,14 @@ SlamRunSummary RunSlam(const io::Dataset& dataset, const std::vector<size_t>& se
   auto features = [orb_cfg, sensor](const RgbdFrame& f) {
     return orb::ExtractOrbFeatures(f, orb_cfg, sensor);
   };
-  auto components = [&pipe, &seg](const RgbdFrame& f) {
-    const semantics::LabelMap labels =
-        seg.segmenter ? seg.segmenter->Segment(f) : semantics::LabelMap{};
-    return pipe.ProcessFrame(f, labels);
+  // Declared before the runtime: the mapping thread warns through it until the runtime ends.
+  Progress progress(!run.quiet, selected);
+  const auto warn = [&progress](const std::string& line) { progress.Warn(line); };
+  auto components = [&pipe, &seg, warn](const RgbdFrame& f) {
+    return KeyframeComponents(pipe, seg.segmenter.get(), f, warn);
   };
   pipeline::SlamRuntime rt(cfg.slam, sensor, cfg.pipeline.map, features, components, !run.sync);
-  Progress progress(!run.quiet, selected);
-  DatasetSource source(dataset, selected,
-                       [&progress](const std::string& line) { progress.Warn(line); });
+  DatasetSource source(dataset, selected, warn);
   std::vector<pipeline::SlamFrameReport> reports;
   std::string tracking =
       "# frame timestamp state keypoints matches inliers keyframe "
@@ -127,6 +153,7 @@ SlamRunSummary RunSlam(const io::Dataset& dataset, const std::vector<size_t>& se
     tracking += TrackingLine(reports.back());
     progress.OnResult(*frame, {});
   }
+  ThrowIfInterrupted();  // before the global bundle adjustment
   rt.Finish();
   progress.Finish();
   SlamRunSummary sum;
@@ -147,7 +174,13 @@ SlamRunSummary RunSlam(const io::Dataset& dataset, const std::vector<size_t>& se
   return sum;
 }
 
-void PrintSlamSummary(const SlamRunSummary& s) {
+SlamRunSummary FinalPaths(SlamRunSummary sum, const OutputStaging& staging) {
+  for (std::string* p : {&sum.trajectory_path, &sum.keyframes_path, &sum.tracking_path})
+    *p = staging.Final(*p);
+  return sum;
+}
+
+void PrintSlamSummary(const SlamRunSummary& s, const std::string& note) {
   std::printf(
       "strux slam: %zu frames (%zu skipped), %zu tracked (%.1f %%), %zu lost, %zu relocalised; "
       "%zu keyframes, %zu map points, %zu plane landmarks, %zu loops closed\n",
@@ -159,8 +192,8 @@ void PrintSlamSummary(const SlamRunSummary& s) {
       s.median_features_ms, s.median_tracking_ms, s.median_frame_ms,
       s.median_frame_ms > 0 ? 1000.0 / s.median_frame_ms : 0.0, s.median_components_ms,
       s.median_local_ba_ms, s.global_ba_ms, s.wall_s);
-  std::printf("  wrote %s, %s, %s\n", s.trajectory_path.c_str(), s.keyframes_path.c_str(),
-              s.tracking_path.c_str());
+  std::printf("  wrote %s, %s, %s%s\n", s.trajectory_path.c_str(), s.keyframes_path.c_str(),
+              s.tracking_path.c_str(), note.c_str());
 }
 
 }  // namespace strux::apps

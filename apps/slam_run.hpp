@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/output_staging.hpp"
 #include "apps/segmenter_factory.hpp"
 #include "backends/orb/orb_extractor.hpp"
 #include "io/dataset.hpp"
@@ -55,13 +56,19 @@ struct SlamRunOptions {
   bool quiet = false;       ///< No progress bar.
 };
 
-/// Runs the SLAM over `selected` frames of `dataset` and writes the three files into `out_dir`.
-/// Throws when no frame could be tracked or an output cannot be written.
+/// Runs the SLAM over `selected` frames of `dataset` and writes the three files into `out_dir`
+/// (the command's staging folder, apps/output_staging.hpp). A keyframe whose label image is bad
+/// gives no walls or floors and a warning. Throws when no frame could be tracked or an output
+/// cannot be written, and Interrupted (apps/run_interrupt.hpp) after a signal.
 SlamRunSummary RunSlam(const io::Dataset& dataset, const std::vector<size_t>& selected,
                        SlamConfigs cfg, const SegmenterOptions& seg, const SlamRunOptions& run,
                        const std::string& out_dir);
 
-/// Prints the summary of `strux slam` on stdout.
-void PrintSlamSummary(const SlamRunSummary& sum);
+/// `sum` with its file paths in `staging`'s folder replaced by their final paths.
+SlamRunSummary FinalPaths(SlamRunSummary sum, const OutputStaging& staging);
+
+/// Prints the summary of `strux slam` on stdout; `note` (e.g. CommitReport::Describe()) ends the
+/// files line.
+void PrintSlamSummary(const SlamRunSummary& sum, const std::string& note = "");
 
 }  // namespace strux::apps

@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "apps/commands.hpp"
+#include "apps/run_interrupt.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"strux: finds walls and floors in RGB-D data and builds them into a map"};
@@ -27,13 +28,23 @@ int main(int argc, char** argv) {
 #ifdef STRUX_HAS_CMD_EVAL
   strux::apps::RegisterEval(app);
 #endif
+  // SIGINT / SIGTERM only set a flag; the run stops at its next check and unwinds, which
+  // removes its staging folder (apps/output_staging.hpp): the output folder keeps its earlier
+  // results. The exit status is then 128 + the signal number, as a shell reports it.
+  strux::apps::InstallInterruptHandlers();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const strux::apps::Interrupted& e) {
+    std::fprintf(stderr, "\nstrux: %s: stopped; this run's partial outputs were removed\n",
+                 e.what());
+    return 128 + e.signo();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "strux: error: %s\n", e.what());
     return 1;
   }
+  // A signal after the last check: the run completed and published its outputs.
+  if (const int signo = strux::apps::InterruptSignal(); signo != 0) return 128 + signo;
   return 0;
 }

@@ -1,6 +1,10 @@
-# Warnings for strux's own targets only (never for dependencies, never via CMAKE_CXX_FLAGS).
+include(StruxSanitizers)
+
+# Warnings (and the STRUX_SANITIZE sanitizers, cmake/StruxSanitizers.cmake) for strux's own
+# targets only (never for dependencies, never via CMAKE_CXX_FLAGS).
 function(strux_target_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  strux_target_sanitizers(${target})
 endfunction()
 
 # strux_add_library(NAME <short> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])

@@ -1,8 +1,11 @@
 #include "eval/synth_eval.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -22,13 +25,74 @@ Eigen::Vector3d Vec3(const nlohmann::json& j, const std::string& where) {
   return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
 }
 
+/// The detection mask at `path`, which must have the size of the frame's `instance` image.
+Image<uint16_t> ReadMaskSized(const std::string& path, const Image<uint16_t>& instance) {
+  Image<uint16_t> mask = io::ReadComponentMask(path);
+  if (mask.width != instance.width || mask.height != instance.height) {
+    throw io::InputError(path, "detection mask is " + std::to_string(mask.width) + "x" +
+                                   std::to_string(mask.height) + ", expected " +
+                                   std::to_string(instance.width) + "x" +
+                                   std::to_string(instance.height) + " like the frame");
+  }
+  return mask;
+}
+
+/// One detection of a components.jsonl record.
+DetectionView DetectionOf(const nlohmann::json& c, const std::string& where) {
+  if (!c.is_object()) throw io::InputError(where, "expected each component to be an object");
+  DetectionView d;
+  d.label = c.at("label").get<std::string>();
+  const Eigen::Vector3d n = Vec3(c.at("normal"), where);
+  const double offset = c.at("d").get<double>();
+  if (!n.allFinite() || n.norm() < 1e-9 || !std::isfinite(offset))
+    throw io::InputError(where, "component with a zero or non-finite normal or offset");
+  d.plane_cam = Plane{n.normalized(), offset};
+  const int id = c.at("id").get<int>();
+  if (id < 0 || id >= 65535)
+    throw io::InputError(where, "component id must be in 0..65534, got " + std::to_string(id));
+  d.mask_id = id + 1;
+  return d;
+}
+
 Counts Total(const std::vector<SequenceResult>& results) {
   Counts t;
   for (const auto& r : results) t += r.counts;
   return t;
 }
 
+/// EvaluateFrame on the components and detections of class `label` only.
+Counts ClassCounts(const std::string& label, const std::vector<GtView>& gt,
+                   const Image<int>& gt_components, const std::vector<DetectionView>& det,
+                   const Image<uint16_t>& mask, const FrameEvalConfig& config) {
+  std::vector<GtView> g;
+  std::copy_if(gt.begin(), gt.end(), std::back_inserter(g),
+               [&](const GtView& v) { return v.label == label; });
+  std::vector<DetectionView> d;
+  std::copy_if(det.begin(), det.end(), std::back_inserter(d),
+               [&](const DetectionView& v) { return v.label == label; });
+  return EvaluateFrame(g, gt_components, d, mask, config);
+}
+
 }  // namespace
+
+ComponentsRecord ParseComponentsLine(const std::string& line, const std::string& where) {
+  ComponentsRecord out;
+  try {
+    const nlohmann::json rec = nlohmann::json::parse(line);
+    if (!rec.is_object() || !rec.contains("frame") || !rec.contains("components") ||
+        !rec["components"].is_array())
+      throw io::InputError(where, "expected an object with 'frame' and a 'components' array");
+    if (!rec["frame"].is_number_unsigned())
+      throw io::InputError(where,
+                           "'frame' must be a non-negative integer, got " + rec["frame"].dump());
+    out.frame = rec["frame"].get<size_t>();
+    for (const auto& c : rec["components"]) out.detections.push_back(DetectionOf(c, where));
+  } catch (const nlohmann::json::exception& e) {
+    // nlohmann's messages name no file; `where` is FILE:LINE.
+    throw io::InputError(where, std::string("malformed record: ") + e.what());
+  }
+  return out;
+}
 
 SequenceResult EvaluateSynthSequence(const std::string& gt_dir, const std::string& pred_dir,
                                      const FrameEvalConfig& config) {
@@ -51,23 +115,21 @@ SequenceResult EvaluateSynthSequence(const std::string& gt_dir, const std::strin
   const auto dataset = io::OpenDataset("tum:" + gt_dir, dopt);
 
   const std::string jsonl = (fs::path(pred_dir) / "components.jsonl").string();
+  if (auto problem = io::NotARegularFile(jsonl)) {
+    throw io::InputError(jsonl, *problem == "file not found"
+                                    ? "missing (run strux detect --segmenter ... first)"
+                                    : *problem);
+  }
   std::ifstream in(jsonl);
-  if (!in) throw io::InputError(jsonl, "missing (run strux detect --segmenter ... first)");
+  if (!in) throw io::InputError(jsonl, "cannot open file");
   std::string line;
   size_t line_no = 0;
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty()) continue;
     const std::string where = jsonl + ":" + std::to_string(line_no);
-    nlohmann::json rec;
-    try {
-      rec = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::exception& e) {
-      throw io::InputError(where, std::string("malformed JSON: ") + e.what());
-    }
-    if (!rec.contains("frame") || !rec.contains("components"))
-      throw io::InputError(where, "expected 'frame' and 'components'");
-    const size_t frame = rec["frame"].get<size_t>();
+    const ComponentsRecord rec = ParseComponentsLine(line, where);
+    const size_t frame = rec.frame;
     if (frame >= dataset->size())
       throw io::InputError(where, "frame " + std::to_string(frame) + " is not in " + gt_dir);
     const RgbdFrame f = dataset->Read(frame);
@@ -87,17 +149,14 @@ SequenceResult EvaluateSynthSequence(const std::string& gt_dir, const std::strin
       if (id > 0 && id < to_comp.size()) comp_img.data[i] = to_comp[id];
     }
     // Detections of the frame.
-    std::vector<DetectionView> det;
-    for (const auto& c : rec["components"]) {
-      DetectionView d;
-      d.label = c.at("label").get<std::string>();
-      d.plane_cam = Plane{Vec3(c.at("normal"), where).normalized(), c.at("d").get<double>()};
-      d.mask_id = c.at("id").get<int>() + 1;
-      det.push_back(d);
-    }
+    const std::vector<DetectionView>& det = rec.detections;
     Image<uint16_t> mask(instance.width, instance.height, 1, 0);
-    if (!det.empty()) mask = io::ReadComponentMask(io::ComponentMaskPath(pred_dir, frame));
-    res.counts += EvaluateFrame(gt, comp_img, det, mask, config);
+    if (!det.empty()) mask = ReadMaskSized(io::ComponentMaskPath(pred_dir, frame), instance);
+    const Counts frame_counts = EvaluateFrame(gt, comp_img, det, mask, config);
+    res.counts += frame_counts;
+    res.per_frame.push_back({frame, frame_counts});
+    for (const char* label : {"wall", "floor"})
+      res.per_class[label] += ClassCounts(label, gt, comp_img, det, mask, config);
     ++res.frames;
   }
   if (res.frames == 0) throw io::InputError(jsonl, "no frames to evaluate");

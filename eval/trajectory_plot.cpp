@@ -7,11 +7,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "eval/plot_canvas.hpp"
 #include "io/errors.hpp"
 #include "io/scene_graph_io.hpp"
 
@@ -23,28 +21,11 @@ constexpr int kWidth = 1000, kHeight = 800;
 constexpr double kLeft = 90, kRight = 970, kTop = 70, kBottom = 690;
 const char* const kAxisNames[3] = {"x", "y", "z"};
 
-struct Rgb {
-  uint8_t r = 0, g = 0, b = 0;
-};
+using plot::Anchor;
+using plot::Canvas;
+using plot::NiceStep;
+using plot::Rgb;
 const Rgb kBlack{0, 0, 0}, kGrey{150, 150, 150}, kBlue{30, 90, 220}, kRed{220, 40, 40};
-
-enum class Anchor { kStart, kMiddle, kEnd };
-
-/// The drawing operations of the plot, in pixels (y down); one implementation per format.
-class Canvas {
- public:
-  virtual ~Canvas() = default;
-  virtual void Polyline(const std::vector<Eigen::Vector2d>& px, Rgb c, double width) = 0;
-  virtual void Circle(const Eigen::Vector2d& px, double radius, Rgb c) = 0;
-  /// Text with its baseline at px.y(); size is the font's em height in pixels.
-  virtual void Text(const Eigen::Vector2d& px, const std::string& s, double size, Rgb c,
-                    Anchor anchor) = 0;
-  /// Width in pixels of `s` at font size `size`.
-  virtual double TextWidth(const std::string& s, double size) const = 0;
-  void Line(const Eigen::Vector2d& a, const Eigen::Vector2d& b, Rgb c, double width) {
-    Polyline({a, b}, c, width);
-  }
-};
 
 std::string SvgColor(Rgb c) {
   char buf[16];
@@ -112,54 +93,6 @@ class SvgCanvas : public Canvas {
   }
   std::string out_;
 };
-
-class CvCanvas : public Canvas {
- public:
-  CvCanvas() : image_(kHeight, kWidth, CV_8UC3, cv::Scalar(255, 255, 255)) {}
-  void Polyline(const std::vector<Eigen::Vector2d>& px, Rgb c, double width) override {
-    std::vector<cv::Point> pts;
-    for (const auto& p : px) pts.push_back(Pt(p));
-    cv::polylines(image_, pts, false, Bgr(c), std::max(1, static_cast<int>(std::lround(width))),
-                  cv::LINE_AA, kShift);
-  }
-  void Circle(const Eigen::Vector2d& px, double radius, Rgb c) override {
-    cv::circle(image_, Pt(px), static_cast<int>(radius * (1 << kShift)), Bgr(c), cv::FILLED,
-               cv::LINE_AA, kShift);
-  }
-  void Text(const Eigen::Vector2d& px, const std::string& s, double size, Rgb c,
-            Anchor anchor) override {
-    double x = px.x();
-    if (anchor == Anchor::kMiddle) x -= TextWidth(s, size) / 2.0;
-    if (anchor == Anchor::kEnd) x -= TextWidth(s, size);
-    cv::putText(image_, s,
-                cv::Point(static_cast<int>(std::lround(x)), static_cast<int>(std::lround(px.y()))),
-                cv::FONT_HERSHEY_SIMPLEX, Scale(size), Bgr(c), 1, cv::LINE_AA);
-  }
-  double TextWidth(const std::string& s, double size) const override {
-    int baseline = 0;
-    return cv::getTextSize(s, cv::FONT_HERSHEY_SIMPLEX, Scale(size), 1, &baseline).width;
-  }
-  const cv::Mat& image() const { return image_; }
-
- private:
-  static constexpr int kShift = 4;  // sub-pixel bits of the drawing coordinates
-  // Hershey simplex at scale 1 is about 30 px from the top of capitals to below descenders.
-  static double Scale(double size) { return size / 30.0; }
-  static cv::Point Pt(const Eigen::Vector2d& p) {
-    return {static_cast<int>(std::lround(p.x() * (1 << kShift))),
-            static_cast<int>(std::lround(p.y() * (1 << kShift)))};
-  }
-  static cv::Scalar Bgr(Rgb c) { return cv::Scalar(c.b, c.g, c.r); }
-  cv::Mat image_;
-};
-
-/// 1, 2 or 5 times a power of ten, the largest not above `v` (> 0).
-double NiceStep(double v) {
-  const double p = std::pow(10.0, std::floor(std::log10(v)));
-  for (double m : {5.0, 2.0, 1.0})
-    if (m * p <= v) return m * p;
-  return p;
-}
 
 std::string Metres(double v) {
   char buf[32];
@@ -346,11 +279,9 @@ void WriteTrajectoryPlot(const io::Trajectory& gt, const io::Trajectory& est,
     return;
   }
   if (!EndsWith(path, ".png")) throw io::InputError(path, "plot file must end in .png or .svg");
-  CvCanvas canvas;
+  plot::CvCanvas canvas(kWidth, kHeight);
   DrawPlot(canvas, gt, est, metrics);
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", canvas.image(), png)) throw io::InputError(path, "cannot encode PNG");
-  io::WriteFileAtomically(path, std::string(png.begin(), png.end()));
+  io::WriteFileAtomically(path, canvas.EncodePng(path));
 }
 
 }  // namespace strux::eval

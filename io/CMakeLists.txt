@@ -1,10 +1,18 @@
 # strux::io: dataset readers, YAML configs, JSON-lines output. The only layer that touches files
 # (with apps/). Sources are globbed because several engineers add readers/writers here.
+# strux::pipeline is public: the writers and pictures take its FrameResult (overlay.cpp draws
+# pipeline::ComponentMask).
 file(GLOB STRUX_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# PNG and JPEG are decoded with libpng and libjpeg directly (io/image_io.cpp says why not
+# through OpenCV).
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 strux_add_library(NAME io
   SOURCES ${STRUX_IO_SOURCES}
-  PUBLIC_DEPS strux::geometry strux::scene_graph yaml-cpp nlohmann_json::nlohmann_json
-              opencv_core opencv_imgproc opencv_imgcodecs)
+  PUBLIC_DEPS strux::geometry strux::scene_graph strux::pipeline yaml-cpp
+              nlohmann_json::nlohmann_json
+              opencv_core opencv_imgproc opencv_imgcodecs
+  PRIVATE_DEPS PNG::PNG JPEG::JPEG)
 target_include_directories(strux_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # viewer.html inlines three.js (Debian's libjs-three, r111: classic scripts, no modules) and the

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "io/errors.hpp"
+#include "io/png_encode.hpp"
 
 namespace strux::io {
 namespace {
@@ -66,16 +67,12 @@ std::string ComponentMaskPath(const std::string& out_dir, size_t frame_index) {
 }
 
 void WriteComponentMask(const std::string& path, const Image<uint16_t>& mask) {
-  std::error_code ec;
-  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
-  const cv::Mat m(mask.height, mask.width, CV_16UC1, const_cast<uint16_t*>(mask.data.data()));
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, m);
-  } catch (const cv::Exception& e) {
-    throw InputError(path, std::string("cannot write mask: ") + e.what());
-  }
-  if (!ok) throw InputError(path, "cannot write mask");
+  // libpng, not cv::imwrite (io/png_encode.hpp); WritePng creates the masks/ folder.
+  PngLayout layout;
+  layout.width = mask.width;
+  layout.height = mask.height;
+  layout.bit_depth = 16;
+  WritePng(path, mask.data.data(), layout);
 }
 
 Image<uint16_t> ReadComponentMask(const std::string& path) {

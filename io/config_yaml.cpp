@@ -7,24 +7,72 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <limits>
+#include <sstream>
+#include <vector>
 
 namespace strux::io {
 
-YAML::Node LoadYamlFile(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path, "file not found");
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a folder, not a file");
-  try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path, "cannot open file for reading");
-  } catch (const YAML::ParserException& e) {
-    throw InputError(path, "YAML syntax error at line " + std::to_string(e.mark.line + 1) +
-                               ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, std::string("cannot parse YAML: ") + e.what());
+namespace {
+
+/// The line of `n` for messages ("line N"), or "" when yaml-cpp has no mark.
+std::string LineOf(const YAML::Node& n) {
+  const int line = n.Mark().line;
+  return line >= 0 ? "line " + std::to_string(line + 1) + ": " : "";
+}
+
+/// Depth-first walk for CheckNoDuplicateKeys. Aliases can make the node graph large, so the
+/// walk stops at a fixed depth (YAML this deep is not a config anyway).
+void CheckKeys(const YAML::Node& node, const std::string& source, int depth) {
+  if (depth > 64) throw InputError(source, LineOf(node) + "YAML nested more than 64 levels deep");
+  if (node.IsSequence()) {
+    for (const auto& item : node) CheckKeys(item, source, depth + 1);
+    return;
   }
+  if (!node.IsMap()) return;
+  std::vector<std::string> seen;
+  for (const auto& kv : node) {
+    if (kv.first.IsScalar()) {
+      const std::string& key = kv.first.Scalar();
+      if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+        throw InputError(source, LineOf(kv.first) + "duplicate key '" + key +
+                                     "' (a key may appear once per map)");
+      }
+      seen.push_back(key);
+    }
+    CheckKeys(kv.second, source, depth + 1);
+  }
+}
+
+}  // namespace
+
+void CheckNoDuplicateKeys(const YAML::Node& node, const std::string& source) {
+  CheckKeys(node, source, 0);
+}
+
+YAML::Node ParseYamlText(const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(source, "YAML syntax error at line " + std::to_string(e.mark.line + 1) +
+                                 ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source, std::string("cannot parse YAML: ") + e.what());
+  }
+  CheckNoDuplicateKeys(root, source);
+  return root;
+}
+
+YAML::Node LoadYamlFile(const std::string& path) {
+  RequireRegularFile(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open file for reading");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path, "read error");
+  return ParseYamlText(text.str(), path);
 }
 
 namespace yaml_detail {

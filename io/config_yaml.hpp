@@ -21,8 +21,16 @@
 namespace strux::io {
 
 /// Parses the YAML file at `path` (an empty file gives a null node). Throws InputError naming
-/// the file for a missing/unreadable file or a syntax error (with line and column).
+/// the file for a missing, unreadable or non-regular file (a FIFO is refused without being
+/// opened), a syntax error (with line and column) or a duplicate key (CheckNoDuplicateKeys).
 YAML::Node LoadYamlFile(const std::string& path);
+
+/// Parses YAML `text` like LoadYamlFile; `source` names it in errors.
+YAML::Node ParseYamlText(const std::string& text, const std::string& source);
+
+/// Throws InputError naming `source` and the line of the second occurrence when a map anywhere
+/// in `node` has the same key twice (yaml-cpp keeps both and lookups silently see the first).
+void CheckNoDuplicateKeys(const YAML::Node& node, const std::string& source);
 
 namespace yaml_detail {
 

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -34,30 +35,53 @@ bool ParseDouble(const std::string& s, double& out) {
   return end == s.c_str() + s.size();
 }
 
-/// Reads all whitespace-separated numbers of a small text file (intrinsics, poses, gravity).
-/// `error_is_frame` selects BadFrameError (per-frame files) or BadDatasetError.
-std::vector<double> ReadNumbers(const std::string& path, bool error_is_frame) {
+/// All whitespace-separated numbers of a small text (intrinsics, poses, gravity); `path` names
+/// it in errors. `error_is_frame` selects BadFrameError (per-frame files) or BadDatasetError.
+std::vector<double> ParseNumbers(std::istream& in, const std::string& path, bool error_is_frame) {
   auto fail = [&](const std::string& problem) -> std::vector<double> {
     if (error_is_frame) throw BadFrameError(path, problem);
     throw BadDatasetError(path, problem);
   };
-  std::ifstream in(path);
-  if (!in) return fail(fs::exists(path) ? "cannot open file" : "file not found");
   std::vector<double> v;
   std::string tok;
+  // No small matrix file holds more than a few dozen numbers; stop early on a huge file.
   while (in >> tok) {
     double x = 0.0;
-    if (!ParseDouble(tok, x)) return fail("not a number: '" + tok + "'");
+    if (!ParseDouble(tok, x)) {
+      return fail("not a number: '" + (tok.size() > 40 ? tok.substr(0, 40) + "..." : tok) + "'");
+    }
+    if (v.size() == 64) return fail("expected a small matrix, found more than 64 numbers");
     v.push_back(x);
   }
   return v;
+}
+
+/// ParseNumbers on the regular file at `path` (FIFOs and folders refused without opening).
+std::vector<double> ReadNumbers(const std::string& path, bool error_is_frame) {
+  if (auto problem = NotARegularFile(path)) {
+    if (error_is_frame) throw BadFrameError(path, *problem);
+    throw BadDatasetError(path, *problem);
+  }
+  std::ifstream in(path);
+  if (!in) {
+    if (error_is_frame) throw BadFrameError(path, "cannot open file");
+    throw BadDatasetError(path, "cannot open file");
+  }
+  return ParseNumbers(in, path, error_is_frame);
 }
 
 }  // namespace
 
 // Declared in io/seven_scenes_poses.hpp (shared with ReadSevenScenesPoses).
 Eigen::Isometry3d ReadPoseMatrix(const std::string& path) {
-  const std::vector<double> v = ReadNumbers(path, true);
+  RequireRegularFile<BadFrameError>(path);
+  std::ifstream in(path);
+  if (!in) throw BadFrameError(path, "cannot open file");
+  return ParsePoseMatrix(in, path);
+}
+
+Eigen::Isometry3d ParsePoseMatrix(std::istream& in, const std::string& path) {
+  const std::vector<double> v = ParseNumbers(in, path, true);
   if (v.size() != 16) {
     throw BadFrameError(path,
                         "pose must be 16 numbers (4x4 matrix), got " + std::to_string(v.size()));
@@ -145,14 +169,12 @@ class IndexedDataset final : public Dataset {
     f.depth_name = fs::path(e.depth_path).filename().string();
     f.color_name = e.color_path.empty() ? "" : fs::path(e.color_path).filename().string();
 
-    f.depth = ReadDepthImage(e.depth_path, depth_scale_);
-    if (f.depth.width() != camera_.width || f.depth.height() != camera_.height) {
-      throw BadFrameError(e.depth_path, "depth image is " + std::to_string(f.depth.width()) + "x" +
-                                            std::to_string(f.depth.height()) + ", expected " +
-                                            std::to_string(camera_.width) + "x" +
-                                            std::to_string(camera_.height) +
-                                            " like the dataset's other frames");
-    }
+    // The header is checked against the dataset's resolution before any pixel is decoded.
+    ImageLimits limits;
+    limits.max_pixels = options_.max_image_pixels;
+    limits.expected_width = camera_.width;
+    limits.expected_height = camera_.height;
+    f.depth = ReadDepthImage(e.depth_path, depth_scale_, limits);
     if (options_.check_depth) CheckDepthPlausible(f.depth, e.depth_path);
 
     if (!e.pose_problem.empty()) {
@@ -162,10 +184,12 @@ class IndexedDataset final : public Dataset {
     if (!e.pose_path.empty()) f.T_world_camera = ReadPoseMatrix(e.pose_path);
 
     if (options_.load_color && !e.color_path.empty()) {
+      ImageLimits color_limits;
+      color_limits.max_pixels = options_.max_image_pixels;
       if (color_size_ == ColorSize::kResizeToDepth) {
-        f.color = ReadColorImage(e.color_path, camera_.width, camera_.height);
+        f.color = ReadColorImage(e.color_path, camera_.width, camera_.height, color_limits);
       } else {
-        f.color = ReadColorImage(e.color_path);
+        f.color = ReadColorImage(e.color_path, 0, 0, color_limits);
         if (f.color.width != f.depth.width() || f.color.height != f.depth.height()) {
           throw BadFrameError(e.color_path, "colour image is " + std::to_string(f.color.width) +
                                                 "x" + std::to_string(f.color.height) +
@@ -189,11 +213,31 @@ class IndexedDataset final : public Dataset {
   DatasetOptions options_;
 };
 
+/// True when `path` names a directory entry of any type (also a dangling or looping symlink):
+/// such an index file is then read and its problem reported, never silently skipped.
+bool Present(const fs::path& path) {
+  std::error_code ec;
+  return fs::exists(fs::symlink_status(path, ec));
+}
+
+/// Gives an open-time warning to options.warn, or to stderr when none is set.
+void Warn(const DatasetOptions& options, const std::string& line) {
+  if (options.warn) {
+    options.warn(line);
+  } else {
+    std::cerr << "strux: warning: " << line << "\n";
+  }
+}
+
 /// Checks that `dir` is a readable folder; throws BadDatasetError otherwise.
 void CheckFolder(const std::string& dir) {
   std::error_code ec;
-  if (!fs::exists(dir, ec)) throw BadDatasetError(dir, "no such folder");
-  if (!fs::is_directory(dir, ec)) throw BadDatasetError(dir, "not a folder");
+  const fs::file_status st = fs::status(dir, ec);
+  if (ec && ec.value() == ELOOP)
+    throw BadDatasetError(dir, "symlink loop (too many levels of symbolic links)");
+  if (ec && ec.value() == EACCES) throw BadDatasetError(dir, "permission denied");
+  if (!fs::exists(st)) throw BadDatasetError(dir, "no such folder");
+  if (!fs::is_directory(st)) throw BadDatasetError(dir, "not a folder");
   fs::directory_iterator it(dir, ec);
   if (ec) throw BadDatasetError(dir, "cannot read folder: " + ec.message());
 }
@@ -212,18 +256,57 @@ std::vector<std::string> ListFiles(const std::string& dir) {
   return names;
 }
 
-/// Picks the nominal depth resolution from the first frame whose PNG header is readable
-/// (decodes nothing); frames of another size are rejected at Read time.
-void SetResolutionFromFrames(PinholeCamera& camera, const std::vector<FrameEntry>& frames) {
-  const size_t probe = std::min<size_t>(frames.size(), 50);
-  for (size_t i = 0; i < probe; ++i) {
-    if (const auto wh = ReadPngSize(frames[i].depth_path)) {
-      camera.width = wh->first;
-      camera.height = wh->second;
-      return;
+/// Picks the nominal depth resolution from the headers of up to 9 frames spread over the
+/// sequence (decodes nothing): the most frequent size wins (ties: the earlier frame), so one odd
+/// frame, even frame 0, is rejected at Read time rather than every good frame. Frames whose
+/// header is unreadable or over the size limit do not vote.
+void SetResolutionFromFrames(PinholeCamera& camera, const std::vector<FrameEntry>& frames,
+                             int64_t max_pixels) {
+  const size_t n = frames.size();
+  const size_t samples = std::min<size_t>(n, 9);
+  std::vector<std::pair<std::pair<int, int>, int>> votes;  // size, count (in first-seen order)
+  for (size_t k = 0; k < samples; ++k) {
+    const size_t i = samples == 1 ? 0 : k * (n - 1) / (samples - 1);
+    const auto wh = ReadImageHeaderSize(frames[i].depth_path);
+    if (!wh || int64_t{wh->first} * wh->second > max_pixels) continue;
+    auto it =
+        std::find_if(votes.begin(), votes.end(), [&](const auto& v) { return v.first == *wh; });
+    if (it == votes.end()) {
+      votes.push_back({*wh, 1});
+    } else {
+      ++it->second;
     }
   }
-  // No readable PNG header among the first frames: keep the nominal size of the intrinsics.
+  if (votes.empty()) return;  // Keep the nominal size of the intrinsics.
+  const auto best = std::max_element(votes.begin(), votes.end(), [](const auto& a, const auto& b) {
+    return a.second < b.second;  // max_element keeps the first of equal counts.
+  });
+  camera.width = best->first.first;
+  camera.height = best->first.second;
+}
+
+/// Throws BadDatasetError naming `source` for intrinsics no camera has: a focal length below
+/// 1 pixel or negative (`allow_negative_fy` for ICL-NUIM's flipped y axis), or a principal point
+/// outside the image.
+void CheckIntrinsicsValues(const PinholeCamera& c, const std::string& source,
+                           bool allow_negative_fy) {
+  auto num = [](double v) {
+    std::ostringstream ss;
+    ss << v;
+    return ss.str();
+  };
+  if (!(c.fx >= 1.0) || !std::isfinite(c.fx))
+    throw BadDatasetError(source,
+                          "fx must be a focal length of at least 1 pixel, got " + num(c.fx));
+  const double fy = allow_negative_fy ? std::abs(c.fy) : c.fy;
+  if (!(fy >= 1.0) || !std::isfinite(fy))
+    throw BadDatasetError(source,
+                          "fy must be a focal length of at least 1 pixel, got " + num(c.fy));
+  if (!(c.cx >= 0.0 && c.cx <= c.width) || !(c.cy >= 0.0 && c.cy <= c.height)) {
+    throw BadDatasetError(source, "principal point (" + num(c.cx) + ", " + num(c.cy) +
+                                      ") is outside the " + std::to_string(c.width) + "x" +
+                                      std::to_string(c.height) + " image");
+  }
 }
 
 void ApplyIntrinsicsOverride(PinholeCamera& camera, const DatasetOptions& options) {
@@ -244,18 +327,36 @@ double DepthScale(double dataset_default, const DatasetOptions& options) {
   return s;
 }
 
+/// Where a dataset's intrinsics come from, for the checks of Finish.
+struct IntrinsicsSource {
+  std::string file;                ///< The intrinsics file read, or "" for the dataset's defaults.
+  bool has_size = false;           ///< The file gave the image size (strux synth's intrinsics.txt).
+  bool allow_negative_fy = false;  ///< ICL-NUIM's defaults have fy < 0.
+};
+
 std::unique_ptr<Dataset> Finish(std::string kind, const std::string& dir,
                                 std::vector<FrameEntry> frames, PinholeCamera camera,
                                 double default_scale, ColorSize color_size,
                                 std::optional<Eigen::Vector3d> gravity,
-                                const DatasetOptions& options) {
+                                const DatasetOptions& options,
+                                const IntrinsicsSource& source = {}) {
   if (frames.empty()) throw BadDatasetError(dir, "no frames found");
+  if (!(options.max_image_pixels > 0)) {
+    throw BadDatasetError(
+        dir, "max_image_pixels must be > 0, got " + std::to_string(options.max_image_pixels));
+  }
   ApplyIntrinsicsOverride(camera, options);
-  SetResolutionFromFrames(camera, frames);
+  if (!source.has_size) SetResolutionFromFrames(camera, frames, options.max_image_pixels);
   try {
     camera.Validate();
   } catch (const std::invalid_argument& e) {
     throw BadDatasetError(dir, e.what());
+  }
+  // Values a user gave (a file, --intrinsics) must be ones a camera can have.
+  if (options.intrinsics) {
+    CheckIntrinsicsValues(camera, "--intrinsics", false);
+  } else if (!source.file.empty()) {
+    CheckIntrinsicsValues(camera, source.file, source.allow_negative_fy);
   }
   return std::make_unique<IndexedDataset>(std::move(kind), dir, std::move(frames), camera,
                                           DepthScale(default_scale, options), color_size,
@@ -268,11 +369,25 @@ std::unique_ptr<Dataset> Finish(std::string kind, const std::string& dir,
 struct StampedFile {
   double timestamp;
   std::string path;  ///< Relative to the dataset folder, as written in the list.
+  int line = 0;      ///< 1-based line in the list, for messages.
 };
+
+/// Throws BadDatasetError naming `path` and the line unless `cur` comes strictly after `prev`:
+/// a repeated or decreasing timestamp in an index file is a broken file, not something to sort.
+void CheckAfter(const StampedFile& prev, const StampedFile& cur, const std::string& path) {
+  if (cur.timestamp > prev.timestamp) return;
+  std::ostringstream ss;
+  ss.precision(17);
+  ss << "line " << cur.line << ": timestamp " << cur.timestamp
+     << (cur.timestamp == prev.timestamp ? " repeats" : " is before") << " line " << prev.line
+     << "'s " << prev.timestamp << " (timestamps must increase)";
+  throw BadDatasetError(path, ss.str());
+}
 
 /// Non-comment lines of a TUM list file split into tokens; BadDatasetError for an unreadable
 /// file. `lines` keeps the 1-based line numbers for messages.
 std::vector<std::pair<int, std::vector<std::string>>> ReadListLines(const std::string& path) {
+  RequireRegularFile<BadDatasetError>(path);
   std::ifstream in(path);
   if (!in) throw BadDatasetError(path, "cannot open index file");
   std::vector<std::pair<int, std::vector<std::string>>> out;
@@ -300,11 +415,9 @@ std::vector<StampedFile> ReadStampedList(const std::string& path) {
       throw BadDatasetError(path,
                             "line " + std::to_string(line) + ": expected 'timestamp filename'");
     }
-    files.push_back({t, toks[1]});
+    files.push_back({t, toks[1], line});
+    if (files.size() > 1) CheckAfter(files[files.size() - 2], files.back(), path);
   }
-  std::stable_sort(files.begin(), files.end(), [](const StampedFile& a, const StampedFile& b) {
-    return a.timestamp < b.timestamp;
-  });
   return files;
 }
 
@@ -351,7 +464,7 @@ std::vector<std::pair<StampedFile, StampedFile>> ReadAssociations(const std::str
       throw BadDatasetError(path, "line " + std::to_string(line) +
                                       ": expected 'timestamp rgb_file timestamp depth_file'");
     }
-    StampedFile a{t1, toks[1]}, b{t2, toks[3]};
+    StampedFile a{t1, toks[1], line}, b{t2, toks[3], line};
     const bool depth_first = Lower(toks[1]).find("depth") != std::string::npos &&
                              Lower(toks[3]).find("depth") == std::string::npos;
     if (depth_first) {
@@ -360,9 +473,7 @@ std::vector<std::pair<StampedFile, StampedFile>> ReadAssociations(const std::str
       out.emplace_back(b, a);
     }
   }
-  std::stable_sort(out.begin(), out.end(), [](const auto& x, const auto& y) {
-    return x.first.timestamp < y.first.timestamp;
-  });
+  for (size_t i = 1; i < out.size(); ++i) CheckAfter(out[i - 1].first, out[i].first, path);
   return out;
 }
 
@@ -396,7 +507,8 @@ bool IsFreiburgSequence(const std::string& dir) {
 
 /// The camera of a strux synth `intrinsics.txt` ("fx fy cx cy width height" in pixels, '#'
 /// comment lines; width and height optional). Throws BadDatasetError naming the file.
-PinholeCamera ReadIntrinsicsTxt(const std::string& path) {
+PinholeCamera ReadIntrinsicsTxt(const std::string& path, bool* has_size) {
+  RequireRegularFile<BadDatasetError>(path);
   std::ifstream in(path);
   if (!in) throw BadDatasetError(path, "cannot open file");
   std::vector<double> v;
@@ -418,9 +530,16 @@ PinholeCamera ReadIntrinsicsTxt(const std::string& path) {
                                     std::to_string(v.size()));
   }
   PinholeCamera cam{v[0], v[1], v[2], v[3], 640, 480};
+  *has_size = v.size() == 6;
   if (v.size() == 6) {
-    if (v[4] < 1 || v[5] < 1 || v[4] != std::floor(v[4]) || v[5] != std::floor(v[5]))
-      throw BadDatasetError(path, "width and height must be positive integers");
+    // 65535 bounds the cast (no int overflow) and any real sensor.
+    if (v[4] < 1 || v[5] < 1 || v[4] > 65535 || v[5] > 65535 || v[4] != std::floor(v[4]) ||
+        v[5] != std::floor(v[5])) {
+      std::ostringstream ss;
+      ss.precision(12);
+      ss << "width and height must be integers in 1..65535, got " << v[4] << " " << v[5];
+      throw BadDatasetError(path, ss.str());
+    }
     cam.width = static_cast<int>(v[4]);
     cam.height = static_cast<int>(v[5]);
   }
@@ -433,9 +552,18 @@ PinholeCamera ReadIntrinsicsTxt(const std::string& path) {
 }
 
 /// A trajectory file of the folder: groundtruth.txt, else a single ICL-NUIM *.gt.freiburg.
-std::optional<std::string> FindTrajectory(const std::string& dir) {
+std::optional<std::string> FindTrajectory(const std::string& dir, const DatasetOptions& options) {
   const fs::path gt = fs::path(dir) / "groundtruth.txt";
-  if (fs::exists(gt)) return gt.string();
+  std::error_code ec;
+  if (Present(gt)) {
+    // A groundtruth.txt that cannot hold poses leaves the frames unposed, with a warning: the
+    // depth frames are still good for plane detection.
+    const auto problem = NotARegularFile(gt.string());
+    if (!problem && fs::file_size(gt, ec) > 0) return gt.string();
+    Warn(options, gt.string() + ": " + (problem ? *problem : std::string("file is empty")) +
+                      "; the frames have no ground-truth poses");
+    return std::nullopt;
+  }
   std::vector<std::string> freiburg;
   for (const auto& name : ListFiles(dir)) {
     if (name.size() > 12 && name.compare(name.size() - 12, 12, ".gt.freiburg") == 0) {
@@ -448,8 +576,9 @@ std::optional<std::string> FindTrajectory(const std::string& dir) {
 
 /// Gives `frames` their poses from the folder's trajectory (FindTrajectory), if any. Returns
 /// true when some frame got a pose from groundtruth.txt (TUM's motion-capture ground truth).
-bool ApplyTrajectory(const std::string& dir, std::vector<FrameEntry>& frames) {
-  const auto gt_path = FindTrajectory(dir);
+bool ApplyTrajectory(const std::string& dir, std::vector<FrameEntry>& frames,
+                     const DatasetOptions& options) {
+  const auto gt_path = FindTrajectory(dir, options);
   if (!gt_path) return false;
   const Trajectory traj = ReadTumTrajectory(*gt_path);
   const bool mocap = fs::path(*gt_path).filename() == "groundtruth.txt";
@@ -486,7 +615,8 @@ std::unique_ptr<Dataset> OpenTumLayout(const std::string& kind, const std::strin
   const fs::path assoc = root / "associations.txt";
   const fs::path rgb_txt = root / "rgb.txt";
   const fs::path depth_txt = root / "depth.txt";
-  if (fs::exists(assoc)) {
+  std::error_code ec;
+  if (Present(assoc)) {
     for (const auto& [d, c] : ReadAssociations(assoc.string())) {
       FrameEntry e;
       e.timestamp = d.timestamp;
@@ -494,9 +624,9 @@ std::unique_ptr<Dataset> OpenTumLayout(const std::string& kind, const std::strin
       e.color_path = abs(c.path);
       frames.push_back(std::move(e));
     }
-  } else if (fs::exists(depth_txt)) {
+  } else if (Present(depth_txt)) {
     const auto depth = ReadStampedList(depth_txt.string());
-    if (fs::exists(rgb_txt)) {
+    if (Present(rgb_txt)) {
       const auto rgb = ReadStampedList(rgb_txt.string());
       for (const auto& [d, c] : Associate(depth, rgb, options.max_time_diff_s)) {
         FrameEntry e;
@@ -523,9 +653,9 @@ std::unique_ptr<Dataset> OpenTumLayout(const std::string& kind, const std::strin
     throw BadDatasetError(dir, "neither associations.txt nor depth.txt (+ rgb.txt) found");
   }
 
-  const bool posed_by_groundtruth = ApplyTrajectory(dir, frames);
+  const bool posed_by_groundtruth = ApplyTrajectory(dir, frames, options);
   std::optional<Eigen::Vector3d> gravity;
-  if (fs::exists(root / "gravity.txt")) {
+  if (Present(root / "gravity.txt")) {
     gravity = ReadGravity((root / "gravity.txt").string());
   } else if (kind == "tum" && options.tum_mocap_gravity && posed_by_groundtruth &&
              IsFreiburgSequence(dir)) {
@@ -535,10 +665,15 @@ std::unique_ptr<Dataset> OpenTumLayout(const std::string& kind, const std::strin
   // intrinsics.txt (written by strux synth) beats the folder-name guess; --intrinsics beats
   // both (applied in Finish).
   const fs::path kpath = root / "intrinsics.txt";
-  const PinholeCamera cam = fs::exists(kpath) ? ReadIntrinsicsTxt(kpath.string())
-                            : kind == "icl"   ? PinholeCamera{481.2, -480.0, 319.5, 239.5, 640, 480}
-                                              : TumCamera(dir);
-  return Finish(kind, dir, std::move(frames), cam, 5000.0, ColorSize::kMustMatch, gravity, options);
+  IntrinsicsSource source;
+  PinholeCamera cam =
+      kind == "icl" ? PinholeCamera{481.2, -480.0, 319.5, 239.5, 640, 480} : TumCamera(dir);
+  if (Present(kpath)) {
+    cam = ReadIntrinsicsTxt(kpath.string(), &source.has_size);
+    source.file = kpath.string();
+  }
+  return Finish(kind, dir, std::move(frames), cam, 5000.0, ColorSize::kMustMatch, gravity, options,
+                source);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -592,9 +727,11 @@ std::unique_ptr<Dataset> OpenScanNet(const std::string& dir, const DatasetOption
     cam.fy = k[row + 1];
     cam.cy = k[row + 2];
   }
+  IntrinsicsSource source;
+  if (!options.intrinsics) source.file = (root / "intrinsic" / "intrinsic_depth.txt").string();
   // ScanNet's world frame is z-up.
   return Finish("scannet", dir, std::move(frames), cam, 1000.0, ColorSize::kResizeToDepth,
-                Eigen::Vector3d(0, 0, -1), options);
+                Eigen::Vector3d(0, 0, -1), options, source);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -631,7 +768,9 @@ std::unique_ptr<Dataset> OpenSevenScenes(const std::string& dir, const DatasetOp
   // 7-Scenes' published intrinsics when the folder has no camera-intrinsics.txt.
   PinholeCamera cam{585.0, 585.0, 320.0, 240.0, 640, 480};
   const fs::path kpath = root / "camera-intrinsics.txt";
-  if (!options.intrinsics && fs::exists(kpath)) {
+  IntrinsicsSource source;
+  if (!options.intrinsics && Present(kpath)) {
+    source.file = kpath.string();
     const std::vector<double> k = ReadNumbers(kpath.string(), false);
     if (k.size() != 9) {
       throw BadDatasetError(kpath.string(), "intrinsics must be a 3x3 matrix, got " +
@@ -643,11 +782,11 @@ std::unique_ptr<Dataset> OpenSevenScenes(const std::string& dir, const DatasetOp
     cam.cy = k[5];
   }
   std::optional<Eigen::Vector3d> gravity;
-  if (fs::exists(root / "gravity-direction.txt")) {
+  if (Present(root / "gravity-direction.txt")) {
     gravity = ReadGravity((root / "gravity-direction.txt").string());
   }
   return Finish("7scenes", dir, std::move(frames), cam, 1000.0, ColorSize::kMustMatch, gravity,
-                options);
+                options, source);
 }
 
 /// Guesses the kind of a folder given without "KIND:".
@@ -682,6 +821,8 @@ std::unique_ptr<Dataset> OpenDataset(const std::string& spec, const DatasetOptio
     if (fs::is_directory(spec, ec)) {
       dir = spec;
       kind = DetectKind(dir);
+    } else if (colon == std::string::npos && Present(spec)) {
+      CheckFolder(spec);  // Names the problem: not a folder, symlink loop, permission denied.
     } else if (colon != std::string::npos) {
       throw BadDatasetError(
           spec, "unknown dataset kind '" + kind + "' (valid: tum, icl, scannet, 7scenes)");

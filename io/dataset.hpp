@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,6 +26,12 @@ struct DatasetOptions {
   bool tum_mocap_gravity = true;  ///< tum: TUM RGB-D Freiburg 1/2/3 sequences posed by their
                                   ///< groundtruth.txt (motion-capture frame, z up) and without
                                   ///< gravity.txt get gravity (0, 0, -1) (see dataset.cpp).
+  /// Largest depth or colour image accepted, width * height pixels; checked from the header
+  /// before decoding (a frame over it is a bad frame).
+  int64_t max_image_pixels = int64_t{8192} * 8192;
+  /// Receives warnings found while opening (an empty or folder-typed groundtruth.txt); empty:
+  /// they are printed to stderr as "strux: warning: ...".
+  std::function<void(const std::string&)> warn;
 };
 
 /// A sequence of RGB-D frames, read lazily.

@@ -54,9 +54,7 @@ std::unique_ptr<Dataset> WithTrajectory(std::unique_ptr<Dataset> base, const std
                                         double max_gap_s) {
   Trajectory traj = ReadTumTrajectory(path);
   for (const StampedPose& s : traj.samples) {
-    if (!s.finite)
-      throw BadDatasetError(path, "line " + std::to_string(s.line) +
-                                      ": non-finite pose (NaN/inf or a zero quaternion)");
+    if (!s.finite) throw BadDatasetError(path, "line " + std::to_string(s.line) + ": " + s.problem);
   }
   return std::make_unique<TrajectoryDataset>(std::move(base), std::move(traj), max_gap_s);
 }

@@ -5,6 +5,7 @@
 /// (Kinect v1 at 30 Hz), as the dataset reader (io/dataset.hpp) and `strux slam` give them.
 
 #include <Eigen/Geometry>
+#include <istream>
 #include <string>
 
 #include "io/errors.hpp"
@@ -17,6 +18,9 @@ namespace strux::io {
 /// it is missing, is not 16 numbers, has non-finite values or is not a rigid transform.
 /// (Defined in io/dataset.cpp, where the dataset readers use it.)
 Eigen::Isometry3d ReadPoseMatrix(const std::string& path);
+
+/// ReadPoseMatrix on text from `in`; `path` names it in errors.
+Eigen::Isometry3d ParsePoseMatrix(std::istream& in, const std::string& path);
 
 /// Reads every `frame-NNNNNN.pose.txt` of the 7-Scenes folder `dir` as a trajectory sorted by
 /// frame number: timestamp N / 30 s, T_world_camera from the file, `line` 0, `path` = dir.

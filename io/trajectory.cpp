@@ -20,9 +20,80 @@ bool ParseDouble(const std::string& s, double& out) {
 
 }  // namespace
 
-Trajectory ReadTumTrajectory(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw BadDatasetError(path, "cannot open trajectory file");
+namespace {
+
+/// "line N: ..." for messages.
+std::string AtLine(int line, const std::string& what) {
+  return "line " + std::to_string(line) + ": " + what;
+}
+
+std::string Num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%.17g", v);
+  return buf;
+}
+
+/// One line "timestamp tx ty tz qx qy qz qw" into `p`; throws BadDatasetError otherwise.
+StampedPose ParseLine(const std::string& line, int line_no, const std::string& path) {
+  std::istringstream ss(line);
+  std::string tok;
+  double v[8];
+  int n = 0;
+  while (ss >> tok) {
+    if (n == 8 || !ParseDouble(tok, v[n])) {
+      n = -1;
+      break;
+    }
+    ++n;
+  }
+  if (n != 8) {
+    // Long lines are cut: the message must stay readable for a binary file given by mistake.
+    const std::string shown = line.size() > 80 ? line.substr(0, 80) + "..." : line;
+    throw BadDatasetError(
+        path, AtLine(line_no, "expected 'timestamp tx ty tz qx qy qz qw', got '" + shown + "'"));
+  }
+  if (!std::isfinite(v[0])) throw BadDatasetError(path, AtLine(line_no, "non-finite timestamp"));
+  StampedPose p;
+  p.timestamp = v[0];
+  p.line = line_no;
+  p.t_world_camera = {v[1], v[2], v[3]};
+  // TUM stores qx qy qz qw; Eigen's constructor takes w first.
+  Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
+  const bool values_finite = p.t_world_camera.allFinite() && q.coeffs().allFinite();
+  p.finite = values_finite && q.norm() > 1e-9;
+  if (!values_finite) {
+    p.problem = "pose has non-finite values";
+  } else if (!p.finite) {
+    p.problem = "quaternion has zero norm (qx qy qz qw = " + Num(v[4]) + " " + Num(v[5]) + " " +
+                Num(v[6]) + " " + Num(v[7]) + ")";
+  } else {
+    q.normalize();
+  }
+  p.q_world_camera = q;
+  return p;
+}
+
+/// Throws BadDatasetError unless `p` comes strictly after `prev` in time.
+void CheckOrder(const StampedPose& prev, const StampedPose& p, const std::string& path) {
+  if (p.timestamp > prev.timestamp) return;
+  if (p.timestamp < prev.timestamp) {
+    throw BadDatasetError(
+        path, AtLine(p.line, "timestamp " + Num(p.timestamp) + " is before the previous line's " +
+                                 Num(prev.timestamp) + " (line " + std::to_string(prev.line) +
+                                 "); timestamps must increase"));
+  }
+  const bool same_pose = p.t_world_camera == prev.t_world_camera &&
+                         p.q_world_camera.coeffs() == prev.q_world_camera.coeffs();
+  throw BadDatasetError(
+      path,
+      AtLine(p.line, (same_pose ? "duplicate timestamp " : "conflicting poses for timestamp ") +
+                         Num(p.timestamp) + " (also on line " + std::to_string(prev.line) +
+                         (same_pose ? ")" : " with a different pose)")));
+}
+
+}  // namespace
+
+Trajectory ParseTumTrajectory(std::istream& in, const std::string& path) {
   Trajectory traj;
   traj.path = path;
   std::string line;
@@ -31,40 +102,19 @@ Trajectory ReadTumTrajectory(const std::string& path) {
     ++line_no;
     const auto first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#') continue;
-    std::istringstream ss(line);
-    std::string tok;
-    double v[8];
-    int n = 0;
-    while (ss >> tok) {
-      if (n == 8 || !ParseDouble(tok, v[n])) {
-        n = -1;
-        break;
-      }
-      ++n;
-    }
-    if (n != 8) {
-      throw BadDatasetError(path, "line " + std::to_string(line_no) +
-                                      ": expected 'timestamp tx ty tz qx qy qz qw', got '" + line +
-                                      "'");
-    }
-    if (!std::isfinite(v[0])) {
-      throw BadDatasetError(path, "line " + std::to_string(line_no) + ": non-finite timestamp");
-    }
-    StampedPose p;
-    p.timestamp = v[0];
-    p.line = line_no;
-    p.t_world_camera = {v[1], v[2], v[3]};
-    // TUM stores qx qy qz qw; Eigen's constructor takes w first.
-    Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
-    p.finite = p.t_world_camera.allFinite() && q.coeffs().allFinite() && q.norm() > 1e-9;
-    if (p.finite) q.normalize();
-    p.q_world_camera = q;
-    traj.samples.push_back(p);
+    StampedPose p = ParseLine(line, line_no, path);
+    if (!traj.samples.empty()) CheckOrder(traj.samples.back(), p, path);
+    traj.samples.push_back(std::move(p));
   }
-  std::stable_sort(
-      traj.samples.begin(), traj.samples.end(),
-      [](const StampedPose& a, const StampedPose& b) { return a.timestamp < b.timestamp; });
+  if (in.bad()) throw BadDatasetError(path, "read error");
   return traj;
+}
+
+Trajectory ReadTumTrajectory(const std::string& path) {
+  RequireRegularFile<BadDatasetError>(path);
+  std::ifstream in(path);
+  if (!in) throw BadDatasetError(path, "cannot open trajectory file");
+  return ParseTumTrajectory(in, path);
 }
 
 InterpolatedPose InterpolatePose(const Trajectory& trajectory, double t) {
@@ -78,7 +128,8 @@ InterpolatedPose InterpolatePose(const Trajectory& trajectory, double t) {
   if (hi->timestamp > t) lo = hi - 1;
   for (const auto* p : {&*lo, &*hi}) {
     if (!p->finite) {
-      out.problem = "line " + std::to_string(p->line) + ": pose has non-finite values";
+      out.problem = "line " + std::to_string(p->line) + ": " +
+                    (p->problem.empty() ? std::string("pose has non-finite values") : p->problem);
       return out;
     }
   }

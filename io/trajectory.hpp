@@ -4,6 +4,7 @@
 /// and pose interpolation at arbitrary times.
 
 #include <Eigen/Geometry>
+#include <istream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,6 +21,8 @@ struct StampedPose {
   Eigen::Quaterniond q_world_camera = Eigen::Quaterniond::Identity();  ///< Unit rotation.
   bool finite = true;  ///< All values finite and the quaternion non-zero.
   int line = 0;        ///< 1-based line number in the file.
+  std::string
+      problem;  ///< Why the sample is unusable ("quaternion has zero norm"); empty if finite.
 };
 
 /// A trajectory read from a file, samples sorted by timestamp.
@@ -29,8 +32,14 @@ struct Trajectory {
 };
 
 /// Reads a TUM trajectory file (comment lines start with #). Throws BadDatasetError naming the
-/// file and line for a missing file or a line that is not 8 numbers.
+/// file (and line) for a missing or non-regular file (FIFOs are refused without being opened), a
+/// line that is not 8 numbers, a non-finite timestamp, and timestamps that do not increase: a
+/// repeated timestamp ("duplicate timestamp", or "conflicting poses" when the poses differ) or
+/// one smaller than the line before.
 Trajectory ReadTumTrajectory(const std::string& path);
+
+/// ReadTumTrajectory on text from a stream; `path` names it in errors and in the result.
+Trajectory ParseTumTrajectory(std::istream& in, const std::string& path);
 
 /// A pose looked up in a trajectory.
 struct InterpolatedPose {

@@ -13,7 +13,9 @@ for arg in "$@"; do
 done
 pkgs=(build-essential cmake pkg-config libeigen3-dev libopencv-dev libyaml-cpp-dev
       nlohmann-json3-dev libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
-      python3-onnx python3-numpy libjs-three chromium libceres-dev)
+      python3-onnx python3-numpy libjs-three chromium libceres-dev
+      pybind11-dev python3-pybind11 python3-pytest python3-matplotlib python3-distributed
+      clang-14 libclang-rt-14-dev)
 [ "$bench" = ON ] && pkgs+=(libpcl-dev libopen3d-dev libopencv-contrib-dev)
 SUDO=""
 [ "$(id -u)" -ne 0 ] && SUDO=sudo

@@ -10,5 +10,6 @@ strux_add_library(NAME synth
 strux_add_library(NAME synth_io
   SOURCES scene_io.cpp ground_truth_io.cpp sequence.cpp
   PUBLIC_DEPS strux::synth
-  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE_DEPS strux::io yaml-cpp nlohmann_json::nlohmann_json opencv_core opencv_imgproc
+               opencv_imgcodecs)
 target_include_directories(strux_synth_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

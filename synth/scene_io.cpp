@@ -2,10 +2,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <set>
 #include <sstream>
 
+#include "io/config_yaml.hpp"
 #include "io/errors.hpp"
 
 namespace strux::synth {
@@ -25,7 +28,8 @@ struct ParseError {
 void CheckKeys(const YAML::Node& n, const std::string& what, const std::set<std::string>& keys) {
   if (!n.IsMap()) Bad(n, what + " must be a mapping");
   for (const auto& kv : n) {
-    const std::string k = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) Bad(kv.first, what + ": keys must be names");
+    const std::string k = kv.first.Scalar();
     if (!keys.count(k)) {
       std::string valid;
       for (const auto& x : keys) valid += (valid.empty() ? "" : ", ") + x;
@@ -40,6 +44,19 @@ double Num(const YAML::Node& n, const std::string& what) {
   } catch (const YAML::Exception&) {
     Bad(n, what + " must be a number");
   }
+}
+
+/// A whole number in [lo, hi] (checked before any cast: a double outside the target type's range
+/// is undefined behaviour; fuzz_scene found `segments: 2e83`).
+double Whole(const YAML::Node& n, const std::string& what, double lo, double hi) {
+  const double v = Num(n, what);
+  if (!(v >= lo && v <= hi) || v != std::floor(v)) {
+    std::ostringstream ss;
+    ss.precision(17);
+    ss << what << " must be a whole number in " << lo << ".." << hi << ", got " << v;
+    Bad(n, ss.str());
+  }
+  return v;
 }
 
 template <int D>
@@ -67,8 +84,34 @@ E Enum(const YAML::Node& n, const std::string& what) {
   }
 }
 
+/// True when `s` is valid UTF-8 (no overlong forms, surrogates or code points above U+10FFFF).
+bool IsUtf8(const std::string& s) {
+  size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const int n = c < 0x80           ? 0
+                  : (c >> 5) == 0x6  ? 1
+                  : (c >> 4) == 0xE  ? 2
+                  : (c >> 3) == 0x1E ? 3
+                                     : -1;
+    if (n < 0 || i + static_cast<size_t>(n) >= s.size()) return false;
+    uint32_t cp = n == 0 ? c : c & (0x3F >> n);
+    for (int k = 1; k <= n; ++k) {
+      const auto b = static_cast<unsigned char>(s[i + k]);
+      if ((b >> 6) != 0x2) return false;
+      cp = (cp << 6) | (b & 0x3F);
+    }
+    static constexpr uint32_t kMin[4] = {0, 0x80, 0x800, 0x10000};
+    if (cp < kMin[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += n + 1;
+  }
+  return true;
+}
+
 std::string Str(const YAML::Node& n, const std::string& what) {
   if (!n.IsScalar()) Bad(n, what + " must be a string");
+  // Names end up in scene.json, which must be UTF-8 (nlohmann::json refuses to write others).
+  if (!IsUtf8(n.Scalar())) Bad(n, what + " must be UTF-8 text, found invalid byte sequences");
   return n.as<std::string>();
 }
 
@@ -78,7 +121,9 @@ SceneDescription FromYaml(const YAML::Node& root) {
             {"name", "seed", "ceiling_height_m", "walls", "rooms", "boxes", "waypoints",
              "waypoints_loop"});
   if (root["name"]) d.name = Str(root["name"], "name");
-  if (root["seed"]) d.seed = static_cast<uint64_t>(Num(root["seed"], "seed"));
+  // 2^53: the largest range in which every whole double is exact.
+  if (root["seed"])
+    d.seed = static_cast<uint64_t>(Whole(root["seed"], "seed", 0, 9007199254740992.0));
   if (root["ceiling_height_m"])
     d.ceiling_height_m = Num(root["ceiling_height_m"], "ceiling_height_m");
   if (const auto rooms = root["rooms"]) {
@@ -116,7 +161,7 @@ SceneDescription FromYaml(const YAML::Node& root) {
         if (a["start_deg"]) ws.arc_start_deg = Num(a["start_deg"], w + ".arc.start_deg");
         if (a["end_deg"]) ws.arc_end_deg = Num(a["end_deg"], w + ".arc.end_deg");
         if (a["segments"])
-          ws.arc_segments = static_cast<int>(Num(a["segments"], w + ".arc.segments"));
+          ws.arc_segments = static_cast<int>(Whole(a["segments"], w + ".arc.segments", 2, 512));
       } else {
         if (!n["from"] || !n["to"]) Bad(n, w + " needs from and to (or arc)");
         ws.from = Vec<2>(n["from"], w + ".from");
@@ -193,6 +238,7 @@ SceneDescription ParseSceneDescription(const std::string& text, const std::strin
   SceneDescription d;
   try {
     const YAML::Node root = YAML::Load(text);
+    io::CheckNoDuplicateKeys(root, source);
     if (!root || root.IsNull()) throw io::InputError(source, "empty scene description");
     d = FromYaml(root);
   } catch (const ParseError& e) {
@@ -210,6 +256,7 @@ SceneDescription ParseSceneDescription(const std::string& text, const std::strin
 }
 
 SceneDescription LoadSceneDescription(const std::string& path) {
+  io::RequireRegularFile(path);
   std::ifstream f(path);
   if (!f) throw io::InputError(path, "cannot open the scene description");
   std::stringstream ss;

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "io/errors.hpp"
+#include "io/png_encode.hpp"
 #include "synth/ground_truth_io.hpp"
 #include "synth/random.hpp"
 #include "synth/scene_io.hpp"
@@ -20,10 +21,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void WritePng(const std::string& path, const cv::Mat& m) {
-  static const std::vector<int> kParams{cv::IMWRITE_PNG_COMPRESSION, 1};
-  if (!cv::imwrite(path, m, kParams)) throw io::InputError(path, "cannot write image");
-}
+/// libpng at zlib level 1 (sequences are large; io/png_encode.hpp says why not cv::imwrite).
+void WritePng(const std::string& path, const cv::Mat& m) { io::WritePng(path, m, 1); }
 
 std::string Stamp(double t) {
   char buf[64];

@@ -12,25 +12,30 @@ namespace {
 namespace fs = std::filesystem;
 
 cv::Mat ReadSingleChannel(const std::string& path, const char* what) {
-  if (!fs::exists(path))
-    throw InputError(path, std::string("no ") + what + " image for this frame");
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st))
+    throw BadFrameError(path, std::string("no ") + what + " image for this frame");
+  // A FIFO or device would block imread (or never end): only regular files are images.
+  if (!fs::is_regular_file(st))
+    throw BadFrameError(path, std::string(what) + " image is not a regular file");
   cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (m.empty()) throw InputError(path, std::string("cannot decode ") + what + " image");
+  if (m.empty()) throw BadFrameError(path, std::string("cannot decode ") + what + " image");
   if (m.channels() != 1) {
-    throw InputError(path, std::string(what) + " image must be single-channel, it has " +
-                               std::to_string(m.channels()) + " channels");
+    throw BadFrameError(path, std::string(what) + " image must be single-channel, it has " +
+                                  std::to_string(m.channels()) + " channels");
   }
   if (m.depth() != CV_8U && m.depth() != CV_16U)
-    throw InputError(path, std::string(what) + " image must be 8- or 16-bit");
+    throw BadFrameError(path, std::string(what) + " image must be 8- or 16-bit");
   return m;
 }
 
 cv::Mat Sized(cv::Mat m, int W, int H, bool resize, const std::string& path, const char* what) {
   if (m.cols == W && m.rows == H) return m;
   if (!resize) {
-    throw InputError(path, std::string(what) + " image is " + std::to_string(m.cols) + "x" +
-                               std::to_string(m.rows) + " but the frame is " + std::to_string(W) +
-                               "x" + std::to_string(H));
+    throw BadFrameError(path, std::string(what) + " image is " + std::to_string(m.cols) + "x" +
+                                  std::to_string(m.rows) + " but the frame is " +
+                                  std::to_string(W) + "x" + std::to_string(H));
   }
   cv::Mat out;
   cv::resize(m, out, cv::Size(W, H), 0, 0, cv::INTER_NEAREST);
@@ -72,11 +77,11 @@ semantics::LabelMap LabelsSegmenter::Segment(const RgbdFrame& frame) {
     const auto* row = lab.ptr<uint16_t>(v);
     for (int u = 0; u < W; ++u) {
       if (config_.num_classes > 0 && row[u] >= config_.num_classes) {
-        throw InputError(label_path, "class id " + std::to_string(row[u]) + " at pixel (" +
-                                         std::to_string(u) + ", " + std::to_string(v) +
-                                         ") is outside class map '" + config_.class_map_name +
-                                         "' (ids 0.." + std::to_string(config_.num_classes - 1) +
-                                         ")");
+        throw BadFrameError(label_path, "class id " + std::to_string(row[u]) + " at pixel (" +
+                                            std::to_string(u) + ", " + std::to_string(v) +
+                                            ") is outside class map '" + config_.class_map_name +
+                                            "' (ids 0.." + std::to_string(config_.num_classes - 1) +
+                                            ")");
       }
       out.labels.at(u, v) = row[u];
     }
@@ -86,7 +91,8 @@ semantics::LabelMap LabelsSegmenter::Segment(const RgbdFrame& frame) {
     const std::string p = LabelPath(config_.confidence_dir, frame.color_name);
     cv::Mat c =
         Sized(ReadSingleChannel(p, "confidence"), W, H, config_.resize_nearest, p, "confidence");
-    if (c.depth() != CV_8U) throw InputError(p, "confidence image must be 8-bit (255 = certain)");
+    if (c.depth() != CV_8U)
+      throw BadFrameError(p, "confidence image must be 8-bit (255 = certain)");
     for (int v = 0; v < H; ++v) {
       const auto* row = c.ptr<uint8_t>(v);
       for (int u = 0; u < W; ++u) out.confidence.at(u, v) = static_cast<float>(row[u]) / 255.0f;

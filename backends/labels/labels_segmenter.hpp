@@ -26,8 +26,10 @@ class LabelsSegmenter final : public semantics::Segmenter {
   /// Throws io::InputError when a folder does not exist.
   explicit LabelsSegmenter(LabelsSegmenterConfig config);
   /// The frame's label map at the size of frame.depth (or frame.color when depth is empty).
-  /// Throws io::InputError naming the file for a missing, undecodable or mis-sized image or a
-  /// class id outside the class map.
+  /// Throws io::BadFrameError naming the file for a missing, undecodable, mis-typed or
+  /// mis-sized label, confidence or instance image or a class id outside the class map (the
+  /// runs skip such a frame with a warning, as a bad depth frame), and io::InputError for a
+  /// frame without a colour file name (no frame of the dataset can be matched).
   semantics::LabelMap Segment(const RgbdFrame& frame) override;
   std::string Name() const override { return "labels"; }
 

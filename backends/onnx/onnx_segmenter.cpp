@@ -4,13 +4,16 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include "backends/labels/class_map_yaml.hpp"
+#include "io/config_yaml.hpp"
 #include "io/errors.hpp"
 
 namespace strux::onnx {
@@ -31,63 +34,113 @@ struct OnnxSegmenter::Impl {
 };
 
 void OnnxModelConfig::Validate() const {
-  if (input_width <= 0 || input_height <= 0)
-    throw std::invalid_argument("input_width and input_height must be > 0");
+  // The segmenter allocates input-sized blobs (and runs a forward pass) at load: an absurd size
+  // must fail here with a message, not as std::bad_alloc.
+  if (input_width <= 0 || input_height <= 0 || input_width > kMaxInputSidePx ||
+      input_height > kMaxInputSidePx) {
+    throw std::invalid_argument("input_width and input_height must be in 1.." +
+                                std::to_string(kMaxInputSidePx) + ", got " +
+                                std::to_string(input_width) + "x" + std::to_string(input_height));
+  }
   if (channel_order != "rgb" && channel_order != "bgr")
     throw std::invalid_argument("channel_order must be rgb or bgr, got '" + channel_order + "'");
+  for (const double m : mean)
+    if (!std::isfinite(m)) throw std::invalid_argument("mean values must be finite");
   for (const double s : std)
-    if (!(s > 0.0)) throw std::invalid_argument("std values must be > 0");
+    if (!(s > 0.0) || !std::isfinite(s))
+      throw std::invalid_argument("std values must be finite and > 0");
   if (num_classes <= 0 || num_classes > 65536)
-    throw std::invalid_argument("num_classes must be in 1..65536");
+    throw std::invalid_argument("num_classes must be in 1..65536, got " +
+                                std::to_string(num_classes));
 }
 
 std::string ModelYamlPath(const std::string& model_path) {
   return fs::path(model_path).replace_extension(".yaml").string();
 }
 
-OnnxModelConfig LoadOnnxModelConfig(const std::string& yaml_path) {
-  if (!fs::exists(yaml_path))
-    throw io::InputError(yaml_path, "missing model description (MODEL.yaml next to MODEL.onnx)");
+namespace {
+
+/// The value of `key` converted to T, or InputError naming the source, line and key.
+template <typename T>
+T As(const YAML::Node& v, const std::string& key, const std::string& source, const char* what) {
+  try {
+    return v.as<T>();
+  } catch (const YAML::Exception&) {
+    const int line = v.Mark().line;
+    const std::string found = v.IsScalar()     ? "'" + v.Scalar() + "'"
+                              : v.IsMap()      ? std::string("a map")
+                              : v.IsSequence() ? std::string("a list")
+                                               : std::string("nothing");
+    throw io::InputError(source, (line >= 0 ? "line " + std::to_string(line + 1) + ": " : "") +
+                                     "key '" + key + "': expected " + what + ", got " + found);
+  }
+}
+
+/// Sets the field of `c` named `key` from `v`; false for an unknown key.
+bool SetField(OnnxModelConfig& c, const std::string& key, const YAML::Node& v,
+              const std::string& source) {
+  if (key == "input_width") {
+    c.input_width = As<int>(v, key, source, "an integer");
+  } else if (key == "input_height") {
+    c.input_height = As<int>(v, key, source, "an integer");
+  } else if (key == "channel_order") {
+    c.channel_order = As<std::string>(v, key, source, "rgb or bgr");
+  } else if (key == "mean" || key == "std") {
+    if (!v.IsSequence() || v.size() != 3)
+      throw io::InputError(source, "'" + key + "' must be a list of 3 numbers");
+    auto& dst = key == "mean" ? c.mean : c.std;
+    for (size_t i = 0; i < 3; ++i) dst[i] = As<double>(v[i], key, source, "a number");
+  } else if (key == "output") {
+    c.output = FromString<OutputKind>(As<std::string>(v, key, source, "logits or labels"));
+  } else if (key == "num_classes") {
+    c.num_classes = As<int>(v, key, source, "an integer");
+  } else if (key == "confidence") {
+    c.confidence =
+        FromString<ConfidenceKind>(As<std::string>(v, key, source, "softmax or entropy"));
+  } else if (key == "classes") {
+    c.classes = As<std::string>(v, key, source, "a class map preset or file");
+  } else if (key == "input_name") {
+    c.input_name = As<std::string>(v, key, source, "a blob name");
+  } else if (key == "output_name") {
+    c.output_name = As<std::string>(v, key, source, "a blob name");
+  } else {
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+OnnxModelConfig ParseOnnxModelConfig(const std::string& text, const std::string& source) {
+  const YAML::Node root = io::ParseYamlText(text, source);
+  if (!root.IsMap()) throw io::InputError(source, "must be a YAML mapping");
   OnnxModelConfig c;
   try {
-    const YAML::Node root = YAML::LoadFile(yaml_path);
-    if (!root.IsMap()) throw io::InputError(yaml_path, "must be a YAML mapping");
     for (const auto& kv : root) {
-      const auto key = kv.first.as<std::string>();
-      const YAML::Node& v = kv.second;
-      if (key == "input_width")
-        c.input_width = v.as<int>();
-      else if (key == "input_height")
-        c.input_height = v.as<int>();
-      else if (key == "channel_order")
-        c.channel_order = v.as<std::string>();
-      else if (key == "mean" || key == "std") {
-        if (!v.IsSequence() || v.size() != 3)
-          throw io::InputError(yaml_path, "'" + key + "' must be a list of 3 numbers");
-        auto& dst = key == "mean" ? c.mean : c.std;
-        for (size_t i = 0; i < 3; ++i) dst[i] = v[i].as<double>();
-      } else if (key == "output")
-        c.output = FromString<OutputKind>(v.as<std::string>());
-      else if (key == "num_classes")
-        c.num_classes = v.as<int>();
-      else if (key == "confidence")
-        c.confidence = FromString<ConfidenceKind>(v.as<std::string>());
-      else if (key == "classes")
-        c.classes = v.as<std::string>();
-      else if (key == "input_name")
-        c.input_name = v.as<std::string>();
-      else if (key == "output_name")
-        c.output_name = v.as<std::string>();
-      else
-        throw io::InputError(yaml_path, "unknown key '" + key + "'");
+      const auto key = As<std::string>(kv.first, "(a key)", source, "a key name");
+      if (!SetField(c, key, kv.second, source))
+        throw io::InputError(source, "unknown key '" + key + "'");
     }
     c.Validate();
   } catch (const YAML::Exception& e) {
-    throw io::InputError(yaml_path, std::string("malformed YAML: ") + e.what());
+    throw io::InputError(source, std::string("malformed YAML: ") + e.what());
   } catch (const std::invalid_argument& e) {
-    throw io::InputError(yaml_path, e.what());
+    throw io::InputError(source, e.what());
   }
   return c;
+}
+
+OnnxModelConfig LoadOnnxModelConfig(const std::string& yaml_path) {
+  if (auto problem = io::NotARegularFile(yaml_path)) {
+    if (*problem == "file not found")
+      throw io::InputError(yaml_path, "missing model description (MODEL.yaml next to MODEL.onnx)");
+    throw io::InputError(yaml_path, *problem);
+  }
+  std::ifstream in(yaml_path, std::ios::binary);
+  if (!in) throw io::InputError(yaml_path, "cannot open file for reading");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseOnnxModelConfig(text.str(), yaml_path);
 }
 
 OnnxSegmenter::OnnxSegmenter(const std::string& model_path)
@@ -124,9 +177,17 @@ OnnxSegmenter::OnnxSegmenter(const std::string& model_path)
 OnnxSegmenter::~OnnxSegmenter() = default;
 
 semantics::LabelMap OnnxSegmenter::Segment(const RgbdFrame& frame) {
-  if (frame.color.empty() || frame.color.channels != 3)
-    throw io::InputError(model_path_, "frame " + std::to_string(frame.index) +
-                                          " has no RGB colour image to segment");
+  // The problem is the frame's, not the model's: name the frame's colour file (or depth file).
+  if (frame.color.empty() || frame.color.channels != 3) {
+    const std::string what = !frame.color_name.empty()   ? frame.color_name
+                             : !frame.depth_name.empty() ? "frame " + std::to_string(frame.index) +
+                                                               " (" + frame.depth_name + ")"
+                                                         : "frame " + std::to_string(frame.index);
+    throw io::BadFrameError(what,
+                            "no RGB colour image to segment (expected an 8-bit colour "
+                            "image for --segmenter onnx, found " +
+                                std::string(frame.color.empty() ? "none" : "another layout") + ")");
+  }
   const int W = frame.depth.empty() ? frame.color.width : frame.depth.width();
   const int H = frame.depth.empty() ? frame.color.height : frame.depth.height();
   // Pre-processing: resize, channel order, (x - mean) / std, NCHW blob.

@@ -35,13 +35,14 @@ enum class ConfidenceKind { kSoftmax, kEntropy };
 
 /// The contents of MODEL.yaml.
 struct OnnxModelConfig {
-  int input_width = 512;                                 ///< Network input width, pixels.
-  int input_height = 512;                                ///< Network input height, pixels.
-  std::string channel_order = "rgb";                     ///< "rgb" or "bgr".
-  std::array<double, 3> mean{0.0, 0.0, 0.0};             ///< Per-channel mean, 0..255 units.
-  std::array<double, 3> std{255.0, 255.0, 255.0};        ///< Per-channel std, 0..255 units.
-  OutputKind output = OutputKind::kLogits;               ///< Output layout.
-  int num_classes = 0;                                   ///< Classes of the output.
+  static constexpr int kMaxInputSidePx = 8192;     ///< Largest input_width / input_height accepted.
+  int input_width = 512;                           ///< Network input width, pixels.
+  int input_height = 512;                          ///< Network input height, pixels.
+  std::string channel_order = "rgb";               ///< "rgb" or "bgr".
+  std::array<double, 3> mean{0.0, 0.0, 0.0};       ///< Per-channel mean, 0..255 units.
+  std::array<double, 3> std{255.0, 255.0, 255.0};  ///< Per-channel std, 0..255 units.
+  OutputKind output = OutputKind::kLogits;         ///< Output layout.
+  int num_classes = 0;                             ///< Classes of the output.
   ConfidenceKind confidence = ConfidenceKind::kSoftmax;  ///< Confidence measure.
   std::string classes = "ade20k";                        ///< Class map preset or file.
   std::string input_name;                                ///< Input blob name ("" = default).
@@ -51,8 +52,12 @@ struct OnnxModelConfig {
   void Validate() const;
 };
 
-/// Reads MODEL.yaml. Throws io::InputError naming the file for a missing or malformed file.
+/// Reads MODEL.yaml. Throws io::InputError naming the file for a missing, non-regular or
+/// malformed file (unknown or duplicate key, wrong type, value out of range).
 OnnxModelConfig LoadOnnxModelConfig(const std::string& yaml_path);
+
+/// LoadOnnxModelConfig on YAML `text`; `source` names it in errors.
+OnnxModelConfig ParseOnnxModelConfig(const std::string& text, const std::string& source);
 
 /// The YAML path that belongs to a model path (MODEL.onnx -> MODEL.yaml).
 std::string ModelYamlPath(const std::string& model_path);

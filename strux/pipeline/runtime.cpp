@@ -66,20 +66,35 @@ SemanticResult RunSemantic(Pipeline& pipeline, semantics::Segmenter* segmenter,
 }  // namespace
 
 Runtime::Runtime(Pipeline& pipeline, semantics::Segmenter* segmenter,
-                 std::vector<ResultSink*> sinks, const RuntimeConfig& config)
+                 std::vector<ResultSink*> sinks, const RuntimeConfig& config,
+                 SkipFramePolicy skip_frame)
     : pipeline_(pipeline),
       segmenter_(segmenter),
       sinks_(std::move(sinks)),
       config_(config),
-      keyframes_(pipeline.config().keyframes) {
+      keyframes_(pipeline.config().keyframes),
+      skip_frame_(std::move(skip_frame)) {
   config_.Validate();
+}
+
+std::optional<SemanticResult> Runtime::SemanticOrSkip(const RgbdFrame& frame) {
+  try {
+    return RunSemantic(pipeline_, segmenter_, frame);
+  } catch (const std::exception& e) {
+    if (!skip_frame_ || !skip_frame_(frame, e)) throw;
+    return std::nullopt;
+  }
 }
 
 std::optional<FrameResult> Runtime::Step(const RgbdFrame& frame) {
   if (!keyframes_.Update(frame)) return std::nullopt;
-  SemanticResult semantic = RunSemantic(pipeline_, segmenter_, frame);
+  std::optional<SemanticResult> semantic = SemanticOrSkip(frame);
+  if (!semantic) {
+    ++skipped_;
+    return std::nullopt;
+  }
   GeometricResult geometric = pipeline_.DetectGeometry(frame);
-  FrameResult result = pipeline_.Combine(frame, std::move(geometric), std::move(semantic));
+  FrameResult result = pipeline_.Combine(frame, std::move(geometric), std::move(*semantic));
   for (ResultSink* sink : sinks_) sink->OnResult(frame, result);
   return result;
 }
@@ -96,7 +111,13 @@ size_t Runtime::Spin(FrameSource& source) {
   const auto depth = static_cast<size_t>(config_.queue_depth);
   BoundedQueue<FramePtr> to_semantic(depth);
   BoundedQueue<std::pair<FramePtr, GeometricResult>> geometry_done(depth);
-  BoundedQueue<SemanticResult> semantic_done(depth);
+  // A frame whose segmenter input was bad (skip_frame_) stays in the queue, marked, so the
+  // frames of both queues stay paired; it is dropped in order.
+  struct SemanticSlot {
+    bool skipped = false;
+    SemanticResult result;
+  };
+  BoundedQueue<SemanticSlot> semantic_done(depth);
   std::mutex error_mu;
   std::exception_ptr error;
   auto fail = [&](std::exception_ptr e) {
@@ -129,7 +150,11 @@ size_t Runtime::Spin(FrameSource& source) {
   std::thread semantic([&] {
     try {
       while (std::optional<FramePtr> frame = to_semantic.Pop()) {
-        if (!semantic_done.Push(RunSemantic(pipeline_, segmenter_, **frame))) break;
+        std::optional<SemanticResult> s = SemanticOrSkip(**frame);
+        SemanticSlot slot;
+        slot.skipped = !s;
+        if (s) slot.result = std::move(*s);
+        if (!semantic_done.Push(std::move(slot))) break;
       }
       semantic_done.Close();
     } catch (...) {
@@ -144,7 +169,11 @@ size_t Runtime::Spin(FrameSource& source) {
       if (!g) break;
       auto s = semantic_done.Pop();
       if (!s) break;
-      FrameResult result = pipeline_.Combine(*g->first, std::move(g->second), std::move(*s));
+      if (s->skipped) {
+        ++skipped_;
+        continue;
+      }
+      FrameResult result = pipeline_.Combine(*g->first, std::move(g->second), std::move(s->result));
       for (ResultSink* sink : sinks_) sink->OnResult(*g->first, result);
       ++delivered;
     }

@@ -7,6 +7,8 @@
 /// only, never in the stages.
 
 #include <cstddef>
+#include <exception>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <vector>
@@ -48,13 +50,19 @@ struct RuntimeConfig {
   }
 };
 
+/// Decides what an exception of the segmenter on `frame` means: true = only this frame's input
+/// is bad (e.g. a corrupt label image; the runtime skips the frame and goes on), false = the run
+/// fails (the exception is rethrown). Called on the thread that runs the segmenter.
+using SkipFramePolicy = std::function<bool(const RgbdFrame& frame, const std::exception& error)>;
+
 /// Drives a Pipeline with an injected Segmenter (nullptr = no segmentation) and result sinks.
 /// Does not own them; they must outlive the runtime.
 class Runtime {
  public:
-  /// Validates `config`. The keyframe rule comes from pipeline.config().keyframes.
+  /// Validates `config`. The keyframe rule comes from pipeline.config().keyframes. Without
+  /// `skip_frame` every segmenter exception fails the run.
   Runtime(Pipeline& pipeline, semantics::Segmenter* segmenter, std::vector<ResultSink*> sinks,
-          const RuntimeConfig& config = {});
+          const RuntimeConfig& config = {}, SkipFramePolicy skip_frame = {});
 
   /// Synchronous: processes `frame` on this thread when it is a keyframe, delivers the result to
   /// the sinks and returns it; std::nullopt for a skipped (non-key) frame.
@@ -64,13 +72,20 @@ class Runtime {
   /// Threaded: runs the whole source (geometry and semantics on two threads, pipelined) and
   /// returns the number of keyframes delivered. Rethrows the first exception of any stage.
   size_t Spin(FrameSource& source);
+  /// Keyframes skipped so far because `skip_frame` accepted their segmenter's exception.
+  size_t skipped() const { return skipped_; }
 
  private:
+  /// The semantic result of `frame`, or std::nullopt when skip_frame_ skips the frame.
+  std::optional<SemanticResult> SemanticOrSkip(const RgbdFrame& frame);
+
   Pipeline& pipeline_;
   semantics::Segmenter* segmenter_;
   std::vector<ResultSink*> sinks_;
   RuntimeConfig config_;
   KeyframeSelector keyframes_;
+  SkipFramePolicy skip_frame_;
+  size_t skipped_ = 0;
 };
 
 }  // namespace strux::pipeline

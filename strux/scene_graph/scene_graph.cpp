@@ -111,7 +111,10 @@ void BuildStoreys(SceneGraph& g, const SceneGraphConfig& config) {
 void AddKeyframeContainment(SceneGraph& g, const SceneGraphConfig& config) {
   if (config.keyframe_max_height_m <= 0.0) return;
   const auto [e1, e2] = HorizontalAxes(g.up_world);
-  const auto flat = [&](const Eigen::Vector3d& p) { return Eigen::Vector2d(e1.dot(p), e2.dot(p)); };
+  // Init-captures: clang before C++20 cannot capture structured bindings.
+  const auto flat = [&a = e1, &b = e2](const Eigen::Vector3d& p) {
+    return Eigen::Vector2d(a.dot(p), b.dot(p));
+  };
   std::vector<Polygon2d> outlines;
   std::vector<double> heights;
   for (const auto& r : g.rooms) {

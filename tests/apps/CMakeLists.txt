@@ -6,7 +6,8 @@
 if(TARGET strux)
   set(STRUX_APPS_TEST_SOURCES
       cmd_detect_test.cpp option_parsing_test.cpp config_loading_test.cpp
-      segmenter_factory_test.cpp detect_io_test.cpp components_run_test.cpp)
+      segmenter_factory_test.cpp detect_io_test.cpp components_run_test.cpp
+      output_staging_test.cpp cmd_outputs_test.cpp)
   set(STRUX_APPS_TEST_LIBS strux::apps strux::io)
   if(TARGET strux::synth_io)
     list(APPEND STRUX_APPS_TEST_SOURCES cmd_map_test.cpp cmd_eval_ate_test.cpp)
@@ -17,4 +18,10 @@ if(TARGET strux)
   endif()
   strux_add_test(NAME apps_tests SOURCES ${STRUX_APPS_TEST_SOURCES} LIBS ${STRUX_APPS_TEST_LIBS})
   add_dependencies(apps_tests strux)
+  # strux detect --overlay / contact.png / --color --depth, strux eval frames --plot.
+  if(TARGET strux::synth_io)
+    strux_add_test(NAME apps_picture_tests SOURCES cmd_pictures_test.cpp
+                   LIBS strux::apps strux::io strux::synth_io strux::eval)
+    add_dependencies(apps_picture_tests strux)
+  endif()
 endif()

@@ -199,13 +199,18 @@ TEST_F(DetectCommand, EveryFrameBadFailsAndLeavesNoOutput) {
   EXPECT_FALSE(fs::exists(out_ + "/detect_config.yaml.partial"));
 }
 
-TEST_F(DetectCommand, FailedRunRemovesAStaleConfigToo) {
+// Outputs are all or nothing (docs/cli.md, "Outputs"): a failed run leaves the earlier ones as
+// they were (tests/apps/cmd_outputs_test.cpp has the rest).
+TEST_F(DetectCommand, FailedRunKeepsTheEarlierOutputs) {
   ASSERT_EQ(RunStrux(tmp_, Base() + " --quiet").exit_code, 0);
-  ASSERT_TRUE(fs::exists(out_ + "/detect_config.yaml"));
+  const std::string config = Slurp(out_ + "/detect_config.yaml");
+  const std::string planes = Slurp(out_ + "/planes.jsonl");
   fs::remove_all(seq_ + "/depth");
   EXPECT_NE(RunStrux(tmp_, Base()).exit_code, 0);
-  EXPECT_FALSE(fs::exists(out_ + "/detect_config.yaml"));
+  EXPECT_EQ(Slurp(out_ + "/detect_config.yaml"), config);
+  EXPECT_EQ(Slurp(out_ + "/planes.jsonl"), planes);
   EXPECT_NE(RunStrux(tmp_, Base() + " --segmenter none").exit_code, 0);
+  EXPECT_EQ(Slurp(out_ + "/planes.jsonl"), planes);
   EXPECT_FALSE(fs::exists(out_ + "/pipeline_config.yaml"));
   EXPECT_FALSE(fs::exists(out_ + "/pipeline_config.yaml.partial"));
   EXPECT_FALSE(fs::exists(out_ + "/components.jsonl"));

@@ -3,13 +3,17 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "apps/run_interrupt.hpp"
 #include "tests/apps/fake_dataset.hpp"
 #include "tests/io/fixtures.hpp"
 
@@ -112,6 +116,88 @@ TEST(RunToEnd, ThreadedAndSynchronousWriteTheSamePlanes) {
   EXPECT_EQ(threaded, sync);
   EXPECT_EQ(threaded[1]["frame"], 2);
   EXPECT_FALSE(threaded[0]["planes"].empty());
+}
+
+/// A segmenter whose input is bad for the frames in `bad` (io::BadFrameError, as the labels
+/// backend throws for a corrupt label image) and that fails outright on `fatal`.
+class FlakySegmenter final : public semantics::Segmenter {
+ public:
+  FlakySegmenter(std::set<size_t> bad, std::set<size_t> fatal = {})
+      : bad_(std::move(bad)), fatal_(std::move(fatal)) {}
+  semantics::LabelMap Segment(const RgbdFrame& frame) override {
+    if (bad_.count(frame.index))
+      throw io::BadFrameError("labels/" + std::to_string(frame.index) + ".png", "cannot decode");
+    if (fatal_.count(frame.index)) throw std::runtime_error("the network is gone");
+    return {};
+  }
+  std::string Name() const override { return "flaky"; }
+
+ private:
+  std::set<size_t> bad_, fatal_;
+};
+
+/// Collects the frame indices it receives.
+struct IndexSink final : pipeline::ResultSink {
+  std::vector<size_t> frames;
+  void OnResult(const RgbdFrame& frame, const pipeline::FrameResult&) override {
+    frames.push_back(frame.index);
+  }
+};
+
+TEST(SkipBadFrames, BadSegmenterInputSkipsItsFrameThreadedAndSynchronous) {
+  const FakeRoomDataset dataset(5);
+  for (const bool sync : {false, true}) {
+    pipeline::PipelineConfig cfg;
+    cfg.keyframes = pipeline::KeyframeConfig{};  // every frame
+    pipeline::Pipeline pipe(cfg, semantics::ClassMap::Preset("nyu40"));
+    FlakySegmenter seg({1, 3});
+    IndexSink sink;
+    std::vector<std::string> warnings;
+    const auto warn = [&](const std::string& w) { warnings.push_back(w); };
+    DatasetSource source(dataset, {0, 1, 2, 3, 4}, warn);
+    pipeline::Runtime runtime(pipe, &seg, {&sink}, {}, SkipBadFrames(warn));
+    RunToEnd(runtime, source, sync);
+    EXPECT_EQ(sink.frames, (std::vector<size_t>{0, 2, 4})) << "sync " << sync;
+    EXPECT_EQ(runtime.skipped(), 2u);
+    EXPECT_EQ(warnings,
+              (std::vector<std::string>{
+                  "strux detect: warning: skipping frame 1: labels/1.png: cannot decode",
+                  "strux detect: warning: skipping frame 3: labels/3.png: cannot decode"}))
+        << "sync " << sync;
+  }
+}
+
+TEST(SkipBadFrames, OtherSegmenterErrorsStillFailTheRun) {
+  const FakeRoomDataset dataset(4);
+  for (const bool sync : {false, true}) {
+    pipeline::PipelineConfig cfg;
+    cfg.keyframes = pipeline::KeyframeConfig{};
+    pipeline::Pipeline pipe(cfg, semantics::ClassMap::Preset("nyu40"));
+    FlakySegmenter seg({}, {2});
+    IndexSink sink;
+    DatasetSource source(dataset, {0, 1, 2, 3}, [](const std::string&) {});
+    pipeline::Runtime runtime(pipe, &seg, {&sink}, {}, SkipBadFrames([](const std::string&) {}));
+    EXPECT_THROW(RunToEnd(runtime, source, sync), std::runtime_error) << "sync " << sync;
+  }
+}
+
+TEST(DatasetSource, EndsEarlyOnARecordedSignalAndRunToEndReportsIt) {
+  const FakeRoomDataset dataset(4);
+  DatasetSource source(dataset, {0, 1, 2, 3}, [](const std::string&) {});
+  ASSERT_TRUE(source.Next());
+  RequestInterrupt(SIGTERM);
+  EXPECT_FALSE(source.Next());
+  pipeline::Pipeline pipe(pipeline::PipelineConfig{}, semantics::ClassMap::Preset("nyu40"));
+  pipeline::Runtime runtime(pipe, nullptr, {});
+  try {
+    RunToEnd(runtime, source, /*sync=*/true);
+    ADD_FAILURE() << "no Interrupted";
+  } catch (const Interrupted& e) {
+    EXPECT_EQ(e.signo(), SIGTERM);
+    EXPECT_STREQ(e.what(), "interrupted by SIGTERM");
+  }
+  ClearInterrupt();
+  EXPECT_TRUE(source.Next());  // the source resumes: nothing was consumed by the stop
 }
 
 }  // namespace

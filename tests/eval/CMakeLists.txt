@@ -3,3 +3,7 @@ if(TARGET strux::eval)
                                          trajectory_eval_test.cpp
                  LIBS strux::eval strux::synth_io strux::io)
 endif()
+# The charts of strux eval frames --plot (eval_plot.hpp).
+if(TARGET strux::eval)
+  strux_add_test(NAME eval_plot_tests SOURCES eval_plot_test.cpp LIBS strux::eval strux::io)
+endif()

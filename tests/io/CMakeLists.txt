@@ -10,3 +10,21 @@ strux_add_test(NAME io_scene_graph_tests
 target_compile_definitions(io_scene_graph_tests PRIVATE
   STRUX_THREE_MIN_JS="${STRUX_THREE_JS_DIR}/three.min.js"
   STRUX_ORBIT_CONTROLS_JS="${STRUX_THREE_JS_DIR}/examples/js/controls/OrbitControls.js")
+# The pictures of io/overlay.hpp (strux detect --overlay, contact.png) and the one-frame input
+# of io/single_frame.hpp (strux detect --color/--depth).
+strux_add_test(NAME io_picture_tests SOURCES overlay_test.cpp single_frame_test.cpp
+  LIBS strux::io strux::pipeline)
+# Hostile inputs (issue 12): non-regular files, lying headers, odd frames, bad timestamps.
+strux_add_test(NAME io_hardening_tests
+  SOURCES hardening_test.cpp png_encode_test.cpp
+  LIBS strux::io)
+# The other parsers of outside input (model YAML, components.jsonl, scene descriptions).
+set(STRUX_OUTSIDE_PARSER_LIBS strux::io strux::synth_io)
+foreach(lib strux::eval strux::onnx)
+  if(TARGET ${lib})
+    list(APPEND STRUX_OUTSIDE_PARSER_LIBS ${lib})
+  endif()
+endforeach()
+strux_add_test(NAME io_outside_parsers_tests
+  SOURCES outside_parsers_test.cpp
+  LIBS ${STRUX_OUTSIDE_PARSER_LIBS})

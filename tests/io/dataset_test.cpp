@@ -50,15 +50,16 @@ TEST(TumDataset, AssociatesByNearestTimestampWithinTolerance) {
   const std::string dir = tmp.Sub("seq");
   // Depth at 1.0, 1.1, 1.2, 1.3. Colour: 1.004 (ok), 1.119 (ok, 19 ms), 1.23 (30 ms: too far
   // at 20 ms tolerance), 1.297 and 1.305 (both near 1.3: the nearer one wins).
-  strux::testing::WriteTumSequence(dir, {1.0, 1.1, 1.2, 1.3}, {1.004, 1.119, 1.23, 1.305, 1.297});
+  // (Index files must list increasing timestamps; io_hardening_tests checks the error.)
+  strux::testing::WriteTumSequence(dir, {1.0, 1.1, 1.2, 1.3}, {1.004, 1.119, 1.23, 1.297, 1.305});
   const auto ds = OpenDataset("tum:" + dir);
   ASSERT_EQ(ds->size(), 3u);
   EXPECT_NEAR(ds->Read(0).timestamp, 1.0, 1e-9);
   EXPECT_NEAR(ds->Read(1).timestamp, 1.1, 1e-9);
   EXPECT_NEAR(ds->Read(2).timestamp, 1.3, 1e-9);
   EXPECT_EQ(ds->Read(2).color_name, strux::testing::Stamp(1.297) + ".png");
-  // rgb frame 4 (1.297) has BGR blue = 4.
-  EXPECT_EQ(ds->Read(2).color.at(0, 0, 2), 4);
+  // rgb frame 3 (1.297) has BGR blue = 3.
+  EXPECT_EQ(ds->Read(2).color.at(0, 0, 2), 3);
 
   DatasetOptions wide;
   wide.max_time_diff_s = 0.05;

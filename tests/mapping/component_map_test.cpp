@@ -478,13 +478,13 @@ TEST(ComponentMap, UpIsTheRunningMean) {
   EXPECT_NEAR(map.up_world().norm(), 1.0, 1e-12);
 }
 
-// A long sequence over many walls stays bounded and cheap: ~100 components, 40 observations a
-// frame, well under 1 ms per frame.
-TEST(ComponentMap, LongSequenceIsBoundedAndFast) {
+// A long sequence over many walls stays bounded: about 200 components from 40 observations a
+// frame, each with a bounded number of segments and vertices. (Its speed is a benchmark's
+// business, not a unit test's.)
+TEST(ComponentMap, LongSequenceStaysBounded) {
   ComponentMap map;
   Rng rng(21);
   constexpr int kFrames = 2000;
-  double total_ms = 0.0;
   for (int f = 0; f < kFrames; ++f) {
     std::vector<Observation> obs;
     for (int k = 0; k < 40; ++k) {
@@ -495,10 +495,7 @@ TEST(ComponentMap, LongSequenceIsBoundedAndFast) {
       obs.push_back(WallX(2.0 * line + (facing > 0 ? 0.1 : 0.0), facing, y0,
                           y0 + rng.Uniform(0.5, 3), {0.003, 0.01 * rng.Normal(), rng.Next()}));
     }
-    const auto t0 = std::chrono::steady_clock::now();
     map.Update(Frame(static_cast<size_t>(f), std::move(obs)));
-    total_ms +=
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
   map.Finish();
   EXPECT_GE(map.components().size(), 150u);  // 25 lines x 2 faces x 4 groups = 200 planes
@@ -507,9 +504,6 @@ TEST(ComponentMap, LongSequenceIsBoundedAndFast) {
     ASSERT_LE(static_cast<int>(c.segments.size()), map.config().segments.max_segments);
     for (const Segment& s : c.segments) ASSERT_LE(s.polygon_plane.size(), 32u);
   }
-  const double per_frame_ms = total_ms / kFrames;
-  RecordProperty("per_frame_us", std::to_string(static_cast<int>(1000 * per_frame_ms)));
-  EXPECT_LT(per_frame_ms, 1.0);
 }
 
 // ---- Configuration ----

@@ -1,0 +1,2 @@
+from ._strux import *
+from ._strux import __version__ as __version__
