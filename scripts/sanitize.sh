@@ -43,7 +43,10 @@ run_tsan() {
   local targets=(pipeline_tests strux)
   timed "tsan build" cmake --build "$tsan_dir" -j"$jobs" --target "${targets[@]}"
   # pipeline_slam_runtime_tests exists only with the SLAM; build it when its target does.
-  if cmake --build "$tsan_dir" --target help | grep -q pipeline_slam_runtime_tests; then
+  # The target list goes through a file: `... | grep -q` under pipefail fails when grep quits
+  # early (SIGPIPE to cmake), which silently skipped this stage.
+  cmake --build "$tsan_dir" --target help >"$tsan_dir/targets.txt"
+  if grep -q pipeline_slam_runtime_tests "$tsan_dir/targets.txt"; then
     timed "tsan build slam runtime" cmake --build "$tsan_dir" -j"$jobs" --target pipeline_slam_runtime_tests
   fi
   export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:exitcode=66
