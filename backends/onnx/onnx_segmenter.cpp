@@ -176,31 +176,113 @@ OnnxSegmenter::OnnxSegmenter(const std::string& model_path)
 
 OnnxSegmenter::~OnnxSegmenter() = default;
 
-semantics::LabelMap OnnxSegmenter::Segment(const RgbdFrame& frame) {
-  // The problem is the frame's, not the model's: name the frame's colour file (or depth file).
-  if (frame.color.empty() || frame.color.channels != 3) {
-    const std::string what = !frame.color_name.empty()   ? frame.color_name
-                             : !frame.depth_name.empty() ? "frame " + std::to_string(frame.index) +
-                                                               " (" + frame.depth_name + ")"
-                                                         : "frame " + std::to_string(frame.index);
-    throw io::BadFrameError(what,
-                            "no RGB colour image to segment (expected an 8-bit colour "
-                            "image for --segmenter onnx, found " +
-                                std::string(frame.color.empty() ? "none" : "another layout") + ")");
-  }
-  const int W = frame.depth.empty() ? frame.color.width : frame.depth.width();
-  const int H = frame.depth.empty() ? frame.color.height : frame.depth.height();
-  // Pre-processing: resize, channel order, (x - mean) / std, NCHW blob.
+namespace {
+
+/// Throws BadFrameError naming the frame's colour (or depth) file when it has no RGB image: the
+/// problem is the frame's, not the model's.
+void CheckColour(const RgbdFrame& frame) {
+  if (!frame.color.empty() && frame.color.channels == 3) return;
+  const std::string what = !frame.color_name.empty()   ? frame.color_name
+                           : !frame.depth_name.empty() ? "frame " + std::to_string(frame.index) +
+                                                             " (" + frame.depth_name + ")"
+                                                       : "frame " + std::to_string(frame.index);
+  throw io::BadFrameError(what,
+                          "no RGB colour image to segment (expected an 8-bit colour "
+                          "image for --segmenter onnx, found " +
+                              std::string(frame.color.empty() ? "none" : "another layout") + ")");
+}
+
+/// Pre-processing: resize, channel order, (x - mean) / std, NCHW blob.
+cv::Mat InputBlob(const RgbdFrame& frame, const OnnxModelConfig& config) {
   cv::Mat rgb(frame.color.height, frame.color.width, CV_8UC3,
               const_cast<uint8_t*>(frame.color.data.data()));
   cv::Mat resized, f32;
-  cv::resize(rgb, resized, cv::Size(config_.input_width, config_.input_height), 0, 0,
+  cv::resize(rgb, resized, cv::Size(config.input_width, config.input_height), 0, 0,
              cv::INTER_LINEAR);
-  if (config_.channel_order == "bgr") cv::cvtColor(resized, resized, cv::COLOR_RGB2BGR);
+  if (config.channel_order == "bgr") cv::cvtColor(resized, resized, cv::COLOR_RGB2BGR);
   resized.convertTo(f32, CV_32FC3);
-  f32 -= cv::Scalar(config_.mean[0], config_.mean[1], config_.mean[2]);
-  cv::divide(f32, cv::Scalar(config_.std[0], config_.std[1], config_.std[2]), f32);
-  const cv::Mat blob = cv::dnn::blobFromImage(f32);
+  f32 -= cv::Scalar(config.mean[0], config.mean[1], config.mean[2]);
+  cv::divide(f32, cv::Scalar(config.std[0], config.std[1], config.std[2]), f32);
+  return cv::dnn::blobFromImage(f32);
+}
+
+/// Logits [1,C,h,w] -> per-pixel argmax labels and softmax / entropy confidence at W x H.
+void DecodeLogits(cv::Mat out, const OnnxModelConfig& config, int W, int H,
+                  semantics::LabelMap& lm) {
+  const size_t n = static_cast<size_t>(W) * H;
+  if (out.type() != CV_32F) out.convertTo(out, CV_32F);
+  const int C = out.size[1], h = out.size[2], w = out.size[3];
+  auto plane = [&](int c) {
+    cv::Mat src(h, w, CV_32F, out.ptr<float>(0, c));
+    cv::Mat up;
+    cv::resize(src, up, cv::Size(W, H), 0, 0, cv::INTER_LINEAR);
+    return up;
+  };
+  // Pass 1: argmax of the bilinearly upsampled logits (streaming: one class plane at a time).
+  std::vector<float> best(n, -INFINITY);
+  for (int c = 0; c < C; ++c) {
+    const cv::Mat up = plane(c);
+    const auto* p = up.ptr<float>(0);
+    for (size_t i = 0; i < n; ++i) {
+      if (p[i] > best[i]) {
+        best[i] = p[i];
+        lm.labels.data[i] = static_cast<uint16_t>(c);
+      }
+    }
+  }
+  // Pass 2: Z = sum exp(x - max), S = sum exp(x - max)(x - max): softmax max = 1 / Z,
+  // entropy H = log Z - S / Z.
+  std::vector<float> z(n, 0.0f), s(n, 0.0f);
+  for (int c = 0; c < C; ++c) {
+    const cv::Mat up = plane(c);
+    const auto* p = up.ptr<float>(0);
+    for (size_t i = 0; i < n; ++i) {
+      const float x = p[i] - best[i];
+      const float e = std::exp(x);
+      z[i] += e;
+      s[i] += e * x;
+    }
+  }
+  const float log_c = C > 1 ? std::log(static_cast<float>(C)) : 1.0f;
+  for (size_t i = 0; i < n; ++i) {
+    if (config.confidence == ConfidenceKind::kSoftmax) {
+      lm.confidence.data[i] = 1.0f / z[i];
+    } else {
+      const float ent = std::log(z[i]) - s[i] / z[i];
+      lm.confidence.data[i] = std::clamp(1.0f - ent / log_c, 0.0f, 1.0f);
+    }
+  }
+}
+
+/// Labels [1,h,w] or [1,1,h,w] -> nearest-upsampled labels at W x H; throws for an id outside
+/// the model's classes.
+void DecodeLabels(const cv::Mat& out, const OnnxModelConfig& config, const std::string& model_path,
+                  const std::string& yaml, int W, int H, semantics::LabelMap& lm) {
+  const size_t n = static_cast<size_t>(W) * H;
+  const int h = out.size[out.dims - 2], w = out.size[out.dims - 1];
+  cv::Mat lab(h, w, CV_32F);
+  cv::Mat flat = out.reshape(1, h);  // h x w (any depth)
+  flat.convertTo(lab, CV_32F);
+  cv::Mat up;
+  cv::resize(lab, up, cv::Size(W, H), 0, 0, cv::INTER_NEAREST);
+  const auto* p = up.ptr<float>(0);
+  for (size_t i = 0; i < n; ++i) {
+    const long id = std::lround(p[i]);
+    if (id < 0 || id >= config.num_classes) {
+      throw io::InputError(model_path, "label " + std::to_string(id) + " outside 0.." +
+                                           std::to_string(config.num_classes - 1) + " of " + yaml);
+    }
+    lm.labels.data[i] = static_cast<uint16_t>(id);
+  }
+}
+
+}  // namespace
+
+semantics::LabelMap OnnxSegmenter::Segment(const RgbdFrame& frame) {
+  CheckColour(frame);
+  const int W = frame.depth.empty() ? frame.color.width : frame.depth.width();
+  const int H = frame.depth.empty() ? frame.color.height : frame.depth.height();
+  const cv::Mat blob = InputBlob(frame, config_);
   cv::Mat out;
   try {
     if (config_.input_name.empty())
@@ -216,55 +298,13 @@ semantics::LabelMap OnnxSegmenter::Segment(const RgbdFrame& frame) {
   semantics::LabelMap lm;
   lm.labels = Image<uint16_t>(W, H, 1, 0);
   lm.confidence = Image<float>(W, H, 1, 1.0f);
-  const size_t n = static_cast<size_t>(W) * H;
   if (config_.output == OutputKind::kLogits) {
     if (out.dims != 4 || out.size[0] != 1 || out.size[1] != config_.num_classes) {
       throw io::InputError(model_path_, "output shape " + ShapeString(out) + " does not match " +
                                             yaml + ": expected logits [1," +
                                             std::to_string(config_.num_classes) + ",h,w]");
     }
-    if (out.type() != CV_32F) out.convertTo(out, CV_32F);
-    const int C = out.size[1], h = out.size[2], w = out.size[3];
-    auto plane = [&](int c) {
-      cv::Mat src(h, w, CV_32F, out.ptr<float>(0, c));
-      cv::Mat up;
-      cv::resize(src, up, cv::Size(W, H), 0, 0, cv::INTER_LINEAR);
-      return up;
-    };
-    // Pass 1: argmax of the bilinearly upsampled logits (streaming: one class plane at a time).
-    std::vector<float> best(n, -INFINITY);
-    for (int c = 0; c < C; ++c) {
-      const cv::Mat up = plane(c);
-      const auto* p = up.ptr<float>(0);
-      for (size_t i = 0; i < n; ++i) {
-        if (p[i] > best[i]) {
-          best[i] = p[i];
-          lm.labels.data[i] = static_cast<uint16_t>(c);
-        }
-      }
-    }
-    // Pass 2: Z = sum exp(x - max), S = sum exp(x - max)(x - max): softmax max = 1 / Z,
-    // entropy H = log Z - S / Z.
-    std::vector<float> z(n, 0.0f), s(n, 0.0f);
-    for (int c = 0; c < C; ++c) {
-      const cv::Mat up = plane(c);
-      const auto* p = up.ptr<float>(0);
-      for (size_t i = 0; i < n; ++i) {
-        const float x = p[i] - best[i];
-        const float e = std::exp(x);
-        z[i] += e;
-        s[i] += e * x;
-      }
-    }
-    const float log_c = C > 1 ? std::log(static_cast<float>(C)) : 1.0f;
-    for (size_t i = 0; i < n; ++i) {
-      if (config_.confidence == ConfidenceKind::kSoftmax) {
-        lm.confidence.data[i] = 1.0f / z[i];
-      } else {
-        const float ent = std::log(z[i]) - s[i] / z[i];
-        lm.confidence.data[i] = std::clamp(1.0f - ent / log_c, 0.0f, 1.0f);
-      }
-    }
+    DecodeLogits(out, config_, W, H, lm);
   } else {
     const bool ok = (out.dims == 3 && out.size[0] == 1) ||
                     (out.dims == 4 && out.size[0] == 1 && out.size[1] == 1);
@@ -272,22 +312,7 @@ semantics::LabelMap OnnxSegmenter::Segment(const RgbdFrame& frame) {
       throw io::InputError(model_path_, "output shape " + ShapeString(out) + " does not match " +
                                             yaml + ": expected labels [1,h,w] or [1,1,h,w]");
     }
-    const int h = out.size[out.dims - 2], w = out.size[out.dims - 1];
-    cv::Mat lab(h, w, CV_32F);
-    cv::Mat flat = out.reshape(1, h);  // h x w (any depth)
-    flat.convertTo(lab, CV_32F);
-    cv::Mat up;
-    cv::resize(lab, up, cv::Size(W, H), 0, 0, cv::INTER_NEAREST);
-    const auto* p = up.ptr<float>(0);
-    for (size_t i = 0; i < n; ++i) {
-      const long id = std::lround(p[i]);
-      if (id < 0 || id >= config_.num_classes) {
-        throw io::InputError(model_path_, "label " + std::to_string(id) + " outside 0.." +
-                                              std::to_string(config_.num_classes - 1) + " of " +
-                                              yaml);
-      }
-      lm.labels.data[i] = static_cast<uint16_t>(id);
-    }
+    DecodeLabels(out, config_, model_path_, yaml, W, H, lm);
   }
   return lm;
 }
