@@ -226,6 +226,30 @@ void PrintDetectSummary(const ComponentsRunSummary& run, const ScoringSink& scor
       MedianOf(scoring.fusion_ms), MedianOf(scoring.validation_ms), MedianOf(scoring.pipeline_ms));
 }
 
+/// Step 1 of the demo: renders the preset's sequence (with label_pred/ and confidence/, the
+/// simulated segmenter) into `dir`; `shown_dir` is where the outputs end up, for the message.
+void RenderDemoSequence(const DemoOptions& o, const std::string& dir,
+                        const std::string& shown_dir) {
+  synth::SynthConfig cfg;
+  cfg.seed = o.seed;
+  cfg.trajectory.frames = o.frames;
+  cfg.trajectory.rate_hz = o.rate_hz;
+  cfg.seg_noise = FromString<synth::SegNoiseLevel>(o.seg_noise);
+  cfg.write_seg = true;
+  std::printf(
+      "strux demo: rendering %d frames at %.0f Hz of the '%s' preset (seed %llu, seg-noise %s) "
+      "into %s\n",
+      o.frames, o.rate_hz, o.preset.c_str(), static_cast<unsigned long long>(o.seed),
+      o.seg_noise.c_str(), shown_dir.c_str());
+  const auto summary = synth::WriteSynthSequence(synth::MakePreset(o.preset, o.seed), cfg, dir,
+                                                 [](size_t, size_t) { ThrowIfInterrupted(); });
+  std::printf(
+      "  %zu surfaces, %zu building components, %zu rooms; render %.2f ms/frame "
+      "(median), sequence written in %.2f s\n",
+      summary.scene.surfaces.size(), summary.scene.components.size(), summary.scene.rooms.size(),
+      summary.median_render_ms, summary.total_s);
+}
+
 void RunDemo(const DemoOptions& o) {
   // Frame buffers are allocated and freed at frame rate: keep them on the heap instead of
   // mmap/munmap, whose page faults cost more than the ray casting itself (notably in VMs).
@@ -247,12 +271,6 @@ void RunDemo(const DemoOptions& o) {
     dir = staging->dir();
   }
   const std::string shown_dir = temporary ? dir : o.out_dir;  // where the outputs end up
-  synth::SynthConfig cfg;
-  cfg.seed = o.seed;
-  cfg.trajectory.frames = o.frames;
-  cfg.trajectory.rate_hz = o.rate_hz;
-  cfg.seg_noise = FromString<synth::SegNoiseLevel>(o.seg_noise);
-  cfg.write_seg = true;
   // Remove a temporary folder however the demo ends.
   struct Cleanup {
     std::string dir;
@@ -263,18 +281,7 @@ void RunDemo(const DemoOptions& o) {
       fs::remove_all(dir, ec);
     }
   } cleanup{dir, temporary && !o.keep};
-  std::printf(
-      "strux demo: rendering %d frames at %.0f Hz of the '%s' preset (seed %llu, seg-noise %s) "
-      "into %s\n",
-      o.frames, o.rate_hz, o.preset.c_str(), static_cast<unsigned long long>(o.seed),
-      o.seg_noise.c_str(), shown_dir.c_str());
-  const auto summary = synth::WriteSynthSequence(synth::MakePreset(o.preset, o.seed), cfg, dir,
-                                                 [](size_t, size_t) { ThrowIfInterrupted(); });
-  std::printf(
-      "  %zu surfaces, %zu building components, %zu rooms; render %.2f ms/frame "
-      "(median), sequence written in %.2f s\n",
-      summary.scene.surfaces.size(), summary.scene.components.size(), summary.scene.rooms.size(),
-      summary.median_render_ms, summary.total_s);
+  RenderDemoSequence(o, dir, shown_dir);
 
   // 2. Read it back as any TUM sequence and run `strux detect --segmenter labels` on it.
   io::DatasetOptions dopt;
