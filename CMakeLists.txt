@@ -40,6 +40,9 @@ endif()
 add_subdirectory(strux)
 
 # Edges: I/O, backends, simulator, apps.
+# imgcodecs is found for the tests and the bench only (they check strux's outputs with
+# cv::imread): no strux library or program links it, as on Debian it loads GDAL and ~140 shared
+# objects at start (io/pnm_bmp.hpp). strux's codecs are libpng, libjpeg and io/pnm_bmp.cpp.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

@@ -3,15 +3,16 @@
 # strux::pipeline is public: the writers and pictures take its FrameResult (overlay.cpp draws
 # pipeline::ComponentMask).
 file(GLOB STRUX_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-# PNG and JPEG are decoded with libpng and libjpeg directly (io/image_io.cpp says why not
-# through OpenCV).
+# PNG and JPEG are decoded and written with libpng and libjpeg directly, PGM/PPM and BMP by
+# pnm_bmp.cpp: no strux library links OpenCV's imgcodecs, which on Debian loads GDAL and ~140
+# shared objects at every start (io/image_io.cpp, io/pnm_bmp.hpp).
 find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
 strux_add_library(NAME io
   SOURCES ${STRUX_IO_SOURCES}
   PUBLIC_DEPS strux::geometry strux::scene_graph strux::pipeline yaml-cpp
               nlohmann_json::nlohmann_json
-              opencv_core opencv_imgproc opencv_imgcodecs
+              opencv_core opencv_imgproc
   PRIVATE_DEPS PNG::PNG JPEG::JPEG)
 target_include_directories(strux_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 

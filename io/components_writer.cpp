@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
+#include <utility>
 
 #include "io/errors.hpp"
+#include "io/image_io.hpp"
 #include "io/png_encode.hpp"
 
 namespace strux::io {
@@ -76,15 +77,12 @@ void WriteComponentMask(const std::string& path, const Image<uint16_t>& mask) {
 }
 
 Image<uint16_t> ReadComponentMask(const std::string& path) {
-  const cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (m.empty()) throw BadFrameError(path, "missing or unreadable component mask");
-  if (m.type() != CV_16UC1) throw BadFrameError(path, "component mask must be 16-bit grey");
-  Image<uint16_t> out(m.cols, m.rows, 1, 0);
-  for (int v = 0; v < m.rows; ++v) {
-    const auto* row = m.ptr<uint16_t>(v);
-    std::copy(row, row + m.cols, out.data.begin() + static_cast<size_t>(v) * m.cols);
+  GrayImage m = ReadGrayImage(path, "component mask");
+  if (m.bit_depth != 16) {
+    throw BadFrameError(
+        path, "component mask must be 16-bit grey, got " + std::to_string(m.bit_depth) + "-bit");
   }
-  return out;
+  return std::move(m.values);
 }
 
 }  // namespace strux::io

@@ -10,17 +10,20 @@
 #include <csetjmp>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "io/png_encode.hpp"
+#include "io/pnm_bmp.hpp"
+#include "io/scene_graph_io.hpp"
 
 // Why PNG and JPEG are decoded with libpng and libjpeg here and not with cv::imdecode: OpenCV
 // 4.6 builds its codec registry lazily on the first imread/imdecode/imwrite call, and Debian's
@@ -34,7 +37,8 @@
 // decodes a PNG; only its registration runs. Reading PNG (all depth, label and mask images in
 // practice) and JPEG (colour) directly keeps the decode path, and the decode-ahead thread, out
 // of OpenCV's codec registry and GDAL; it also lets the size limits apply before any pixel
-// buffer is allocated. PGM/PPM and BMP still use OpenCV (docs/fuzzing.md, "Threads").
+// buffer is allocated. PGM/PPM and BMP are decoded by io/pnm_bmp.cpp and JPEG is written with
+// libjpeg too, so strux does not link OpenCV's imgcodecs at all (docs/fuzzing.md, "Threads").
 
 namespace strux::io {
 namespace {
@@ -46,34 +50,9 @@ constexpr uintmax_t kMaxFileBytes = uintmax_t{1} << 30;
 
 std::string SizeText(int64_t w, int64_t h) { return std::to_string(w) + "x" + std::to_string(h); }
 
-std::string DescribeType(const cv::Mat& m) {
-  const char* depth = "unknown-depth";
-  switch (m.depth()) {
-    case CV_8U:
-      depth = "8-bit";
-      break;
-    case CV_8S:
-      depth = "8-bit signed";
-      break;
-    case CV_16U:
-      depth = "16-bit";
-      break;
-    case CV_16S:
-      depth = "16-bit signed";
-      break;
-    case CV_32S:
-      depth = "32-bit integer";
-      break;
-    case CV_32F:
-      depth = "32-bit float";
-      break;
-    case CV_64F:
-      depth = "64-bit float";
-      break;
-    default:
-      break;
-  }
-  return std::string(depth) + " " + std::to_string(m.channels()) + "-channel";
+/// "8-bit 3-channel" and the like, for type errors.
+std::string DescribeType(int bit_depth, int channels) {
+  return std::to_string(bit_depth) + "-bit " + std::to_string(channels) + "-channel";
 }
 
 /// Reads the whole regular file into memory (so that a missing, non-regular or unreadable file
@@ -140,54 +119,6 @@ std::optional<std::pair<int, int>> JpegHeaderSize(const uint8_t* h, size_t n) {
     i += 2 + len;
   }
   return std::nullopt;
-}
-
-/// PGM/PPM (P2, P3, P5, P6): magic, then width, height and maxval as decimal tokens separated
-/// by whitespace, '#' comments only where a token may start. Stricter than OpenCV's reader on
-/// purpose: a header read differently here and there could pass the size check with one size
-/// and be decoded with another (fuzz_depth_png found "4444#44445"). With `need_payload`, binary
-/// files must also hold all the pixel bytes the header promises (a truncated file is refused
-/// before OpenCV allocates and decodes it).
-std::optional<std::pair<int, int>> PnmHeaderSize(const uint8_t* h, size_t n, bool need_payload) {
-  if (n < 3 || h[0] != 'P' || (h[1] != '2' && h[1] != '3' && h[1] != '5' && h[1] != '6'))
-    return std::nullopt;
-  size_t i = 2;
-  std::array<int64_t, 3> v{0, 0, 0};  // width, height, maxval
-  for (auto& x : v) {
-    if (i >= n || !std::isspace(h[i])) return std::nullopt;
-    while (i < n && (std::isspace(h[i]) || h[i] == '#')) {
-      if (h[i] == '#') {
-        while (i < n && h[i] != '\n') ++i;
-      } else {
-        ++i;
-      }
-    }
-    if (i >= n || !std::isdigit(h[i])) return std::nullopt;
-    while (i < n && std::isdigit(h[i])) {
-      x = x * 10 + (h[i++] - '0');
-      if (x > 0x7fffffff) return std::nullopt;
-    }
-  }
-  if (v[0] == 0 || v[1] == 0 || v[2] == 0 || v[2] > 65535 || i >= n || !std::isspace(h[i]))
-    return std::nullopt;
-  if (need_payload && (h[1] == '5' || h[1] == '6')) {
-    const int64_t bytes = v[0] * v[1] * (h[1] == '6' ? 3 : 1) * (v[2] > 255 ? 2 : 1);
-    if (static_cast<int64_t>(n - i - 1) < bytes) return std::nullopt;  // Truncated.
-  }
-  return std::make_pair(static_cast<int>(v[0]), static_cast<int>(v[1]));
-}
-
-/// BMP: "BM", then the BITMAPINFOHEADER's signed 32-bit width and height (negative height: a
-/// top-down image) at bytes 18 and 22, little-endian.
-std::optional<std::pair<int, int>> BmpHeaderSize(const uint8_t* h, size_t n) {
-  if (n < 26 || h[0] != 'B' || h[1] != 'M') return std::nullopt;
-  auto le32 = [&](size_t o) {
-    return static_cast<int32_t>(uint32_t{h[o]} | (uint32_t{h[o + 1]} << 8) |
-                                (uint32_t{h[o + 2]} << 16) | (uint32_t{h[o + 3]} << 24));
-  };
-  const int64_t w = le32(18), hgt = std::abs(int64_t{le32(22)});
-  if (w <= 0 || hgt <= 0 || hgt > 0x7fffffff) return std::nullopt;
-  return std::make_pair(static_cast<int>(w), static_cast<int>(hgt));
 }
 
 /// Throws BadFrameError naming `name` when a `w` x `h` image is outside `limits`.
@@ -374,8 +305,9 @@ class JpegReader {
 
   const char* error() const { return err_.message[0] != '\0' ? err_.message : "corrupt JPEG"; }
 
-  /// Reads the headers; false on a corrupt file. `*cmyk` for Adobe CMYK/YCCK files.
-  bool ReadHeader(int* width, int* height, bool* cmyk) {
+  /// Reads the headers; false on a corrupt file. `*cmyk` for Adobe CMYK/YCCK files, `*grey`
+  /// for single-component ones.
+  bool ReadHeader(int* width, int* height, bool* cmyk, bool* grey) {
     if (setjmp(err_.jump)) return false;
     jpeg_create_decompress(&cinfo_);
     created_ = true;
@@ -385,24 +317,51 @@ class JpegReader {
     *width = static_cast<int>(cinfo_.image_width);
     *height = static_cast<int>(cinfo_.image_height);
     *cmyk = cinfo_.jpeg_color_space == JCS_CMYK || cinfo_.jpeg_color_space == JCS_YCCK;
+    *grey = cinfo_.num_components == 1;
     return true;
   }
 
-  /// Decodes to RGB8 into `out` (image_width x image_height x 3); false on corrupt data.
-  bool ReadRgb(uint8_t* out) {
+  /// Decodes into `out` (image_width x image_height x `components` bytes) in `space` (grey: 1,
+  /// RGB: 3, CMYK: 4 components); false on corrupt data or another component count.
+  bool ReadAs(J_COLOR_SPACE space, int components, uint8_t* out) {
     if (setjmp(err_.jump)) return false;
-    cinfo_.out_color_space = JCS_RGB;
+    cinfo_.out_color_space = space;
     jpeg_start_decompress(&cinfo_);
-    if (cinfo_.output_components != 3) return false;
-    const size_t stride = static_cast<size_t>(cinfo_.output_width) * 3;
-    while (cinfo_.output_scanline < cinfo_.output_height) {
-      JSAMPROW row = out + cinfo_.output_scanline * stride;
-      jpeg_read_scanlines(&cinfo_, &row, 1);
+    if (cinfo_.output_components != components) return false;
+    ReadScanlines(out, size_t{cinfo_.output_width} * static_cast<size_t>(components));
+    return true;
+  }
+
+  /// Decodes a single-component JPEG to 8-bit grey into `out` (width x height).
+  bool ReadGray(uint8_t* out) { return ReadAs(JCS_GRAYSCALE, 1, out); }
+
+  /// Decodes to RGB8 into `out` (image_width x image_height x 3).
+  bool ReadRgb(uint8_t* out) { return ReadAs(JCS_RGB, 3, out); }
+
+  /// Decodes a CMYK/YCCK JPEG to RGB8 into `out` with OpenCV's conversion (Adobe's inverted
+  /// CMYK: R = C * K / 255, roughly); `cmyk_rows` holds width x height x 4 bytes. False on
+  /// corrupt data.
+  bool ReadCmykAsRgb(uint8_t* out, uint8_t* cmyk_rows) {
+    if (!ReadAs(JCS_CMYK, 4, cmyk_rows)) return false;
+    const size_t pixels = size_t{cinfo_.output_width} * cinfo_.output_height;
+    for (size_t i = 0; i < pixels; ++i) {
+      const int k = cmyk_rows[4 * i + 3];
+      for (int c = 0; c < 3; ++c) {
+        out[3 * i + c] = static_cast<uint8_t>(k - (((255 - cmyk_rows[4 * i + c]) * k) >> 8));
+      }
     }
     return true;
   }
 
  private:
+  /// All output rows of `stride` bytes into `out` (called under the caller's setjmp).
+  void ReadScanlines(uint8_t* out, size_t stride) {
+    while (cinfo_.output_scanline < cinfo_.output_height) {
+      JSAMPROW row = out + cinfo_.output_scanline * stride;
+      jpeg_read_scanlines(&cinfo_, &row, 1);
+    }
+  }
+
   const uint8_t* data_;
   size_t size_;
   jpeg_decompress_struct cinfo_{};
@@ -410,23 +369,81 @@ class JpegReader {
   bool created_ = false;
 };
 
-/// Decodes the JPEG in `data` to RGB8 after checking its size; std::nullopt for CMYK/YCCK files
-/// (left to OpenCV, which converts them).
-std::optional<ColorImage> DecodeJpegRgb(const uint8_t* data, size_t size, const std::string& name,
-                                        const ImageLimits& limits) {
+/// Decodes the JPEG in `data` after checking its size against `limits` (and the expected size
+/// when `check_expected`): single-component files to 8-bit grey when `keep_grey` (as stored,
+/// for label images), all others to RGB8 (CMYK/YCCK converted as OpenCV does).
+StoredImage DecodeJpeg(const uint8_t* data, size_t size, const std::string& name, const char* what,
+                       const ImageLimits& limits, bool check_expected, bool keep_grey) {
   JpegReader reader(data, size);
   int w = 0, h = 0;
-  bool cmyk = false;
-  if (!reader.ReadHeader(&w, &h, &cmyk)) {
+  bool cmyk = false, grey = false;
+  if (!reader.ReadHeader(&w, &h, &cmyk, &grey)) {
     throw BadFrameError(name, std::string("cannot decode JPEG: ") + reader.error());
   }
-  CheckLimits(name, "colour image", w, h, limits, false);
-  if (cmyk) return std::nullopt;
-  ColorImage rgb(w, h, 3);
-  if (!reader.ReadRgb(rgb.data.data())) {
-    throw BadFrameError(name, std::string("cannot decode JPEG: ") + reader.error());
+  CheckLimits(name, what, w, h, limits, check_expected);
+  StoredImage img;
+  img.width = w;
+  img.height = h;
+  img.channels = grey && keep_grey ? 1 : 3;
+  img.samples8.resize(static_cast<size_t>(w) * h * img.channels);
+  bool ok = false;
+  if (img.channels == 1) {
+    ok = reader.ReadGray(img.samples8.data());
+  } else if (cmyk) {
+    std::vector<uint8_t> cmyk_rows(static_cast<size_t>(w) * h * 4);
+    ok = reader.ReadCmykAsRgb(img.samples8.data(), cmyk_rows.data());
+  } else {
+    ok = reader.ReadRgb(img.samples8.data());
   }
-  return rgb;
+  if (!ok) throw BadFrameError(name, std::string("cannot decode JPEG: ") + reader.error());
+  return img;
+}
+
+/// JPEG quality of WriteColorImage: OpenCV's imwrite default, which strux used before.
+constexpr int kJpegQuality = 95;
+
+/// Creates libjpeg's compressor in `cinfo`, writing to `*buffer` (malloc'd, `*length` bytes),
+/// and runs it over the RGB8 rows of `color`; false (with the message in `err`) when libjpeg
+/// failed. No object with a destructor lives between setjmp and the calls.
+bool CompressJpeg(jpeg_compress_struct* cinfo, JpegError* err, unsigned char** buffer,
+                  unsigned long* length, const ColorImage& color, int quality) {
+  if (setjmp(err->jump)) return false;
+  jpeg_create_compress(cinfo);
+  jpeg_mem_dest(cinfo, buffer, length);
+  cinfo->image_width = static_cast<JDIMENSION>(color.width);
+  cinfo->image_height = static_cast<JDIMENSION>(color.height);
+  cinfo->input_components = 3;
+  cinfo->in_color_space = JCS_RGB;
+  jpeg_set_defaults(cinfo);  // 4:2:0 chroma, baseline Huffman: as OpenCV's imwrite.
+  jpeg_set_quality(cinfo, quality, TRUE);
+  jpeg_start_compress(cinfo, TRUE);
+  const size_t stride = static_cast<size_t>(color.width) * 3;
+  while (cinfo->next_scanline < cinfo->image_height) {
+    JSAMPROW row = const_cast<uint8_t*>(color.data.data()) + cinfo->next_scanline * stride;
+    jpeg_write_scanlines(cinfo, &row, 1);
+  }
+  jpeg_finish_compress(cinfo);
+  return true;
+}
+
+/// The JPEG file bytes of the RGB8 `color` at `quality` (1..100). Throws std::runtime_error
+/// when libjpeg fails.
+std::string EncodeJpeg(const ColorImage& color, int quality) {
+  if (color.width < 1 || color.height < 1) throw std::runtime_error("empty image");
+  jpeg_compress_struct cinfo{};
+  JpegError err;
+  cinfo.err = jpeg_std_error(&err.mgr);
+  err.mgr.error_exit = OnJpegError;
+  err.mgr.emit_message = OnJpegMessage;
+  unsigned char* buffer = nullptr;  // Grown by libjpeg with malloc; freed here.
+  unsigned long length = 0;
+  const bool ok = CompressJpeg(&cinfo, &err, &buffer, &length, color, quality);
+  jpeg_destroy_compress(&cinfo);  // Safe on a zeroed struct (create failed): it checks mem.
+  std::string bytes;
+  if (ok) bytes.assign(reinterpret_cast<const char*>(buffer), length);
+  std::free(buffer);
+  if (!ok) throw std::runtime_error(err.message[0] != '\0' ? err.message : "libjpeg failed");
+  return bytes;
 }
 
 /// Decodes a PNG into a `channels`-channel image of T with the header checks done by `check`
@@ -457,35 +474,29 @@ Image<T> DecodePng(const uint8_t* data, size_t size, const std::string& name, Pn
   return img;
 }
 
-/// Decodes a JPEG, PGM/PPM or BMP image with OpenCV (flags IMREAD_UNCHANGED) after checking the
-/// size in its header. Other formats are refused without being decoded: OpenCV would allocate
-/// whatever size their headers claim (fuzz_color_image found a 3.6 GB allocation from a few
-/// bytes), and no RGB-D dataset ships them.
-cv::Mat DecodeWithOpenCv(const uint8_t* data, size_t size, const std::string& name,
+/// Decodes a JPEG (grey kept as stored), PGM/PPM or BMP image after checking the size in its
+/// header against `limits`. Other formats are refused without being decoded: a decoder would
+/// allocate whatever size their headers claim (fuzz_color_image found a 3.6 GB allocation from
+/// a few bytes), and no RGB-D dataset ships them.
+StoredImage DecodeStored(const uint8_t* data, size_t size, const std::string& name,
                          const char* what, const ImageLimits& limits, bool check_expected) {
   const auto wh = ImageHeaderSize(data, size);
-  if (!wh) {
+  if (!wh || IsPng(data, size)) {
     throw BadFrameError(name, std::string("cannot decode ") + what +
                                   " (corrupt or unsupported format): expected a PNG, JPEG, "
                                   "PGM/PPM or BMP file, found none of their headers");
   }
   CheckLimits(name, what, wh->first, wh->second, limits, check_expected);
-  if (size > 0 && data[0] == 'P' && !PnmHeaderSize(data, size, true)) {
-    throw BadFrameError(name, std::string(what) + " is truncated: its PGM/PPM header promises " +
-                                  SizeText(wh->first, wh->second) +
-                                  " pixels, the file holds fewer");
+  StoredImage img;
+  if (data[0] == 0xFF) {
+    img = DecodeJpeg(data, size, name, what, limits, check_expected, true);
+  } else if (data[0] == 'B') {
+    img = DecodeBmp(data, size, name);
+  } else {
+    img = DecodePnm(data, size, name);
   }
-  cv::Mat m;
-  try {
-    const cv::Mat buf(1, static_cast<int>(std::min<size_t>(size, 0x7fffffff)), CV_8UC1,
-                      const_cast<uint8_t*>(data));
-    m = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw BadFrameError(name, std::string("cannot decode image: ") + e.what());
-  }
-  if (m.empty()) throw BadFrameError(name, "cannot decode image (corrupt or unsupported format)");
-  CheckLimits(name, what, m.cols, m.rows, limits, check_expected);
-  return m;
+  CheckLimits(name, what, img.width, img.height, limits, check_expected);
+  return img;
 }
 
 }  // namespace
@@ -539,16 +550,14 @@ DepthImage DecodeDepthImage(const uint8_t* data, size_t size, const std::string&
     });
     return depth;
   }
-  const cv::Mat m = DecodeWithOpenCv(data, size, name, "depth image", limits, true);
-  if (m.type() != CV_16UC1) {
-    throw BadFrameError(name, "depth image must be 16-bit single-channel, got " + DescribeType(m) +
-                                  " (" + SizeText(m.cols, m.rows) + ")");
+  StoredImage m = DecodeStored(data, size, name, "depth image", limits, true);
+  if (m.bit_depth != 16 || m.channels != 1) {
+    throw BadFrameError(name, "depth image must be 16-bit single-channel, got " +
+                                  DescribeType(m.bit_depth, m.channels) + " (" +
+                                  SizeText(m.width, m.height) + ")");
   }
-  depth.raw = Image<uint16_t>(m.cols, m.rows, 1);
-  for (int v = 0; v < m.rows; ++v) {
-    const uint16_t* row = m.ptr<uint16_t>(v);
-    std::copy(row, row + m.cols, depth.raw.data.begin() + static_cast<size_t>(v) * m.cols);
-  }
+  depth.raw = Image<uint16_t>(m.width, m.height, 1);
+  depth.raw.data = std::move(m.samples16);
   return depth;
 }
 
@@ -560,85 +569,71 @@ DepthImage ReadDepthImage(const std::string& path, double depth_scale, const Ima
   return DecodeDepthImage(bytes.data(), bytes.size(), path, depth_scale, limits);
 }
 
-Image<uint16_t> DecodeLabelImage(const uint8_t* data, size_t size, const std::string& name,
-                                 const ImageLimits& limits) {
+GrayImage DecodeGrayImage(const uint8_t* data, size_t size, const std::string& name,
+                          const std::string& what, const ImageLimits& limits) {
   if (size == 0) throw BadFrameError(name, "file is empty");
+  const std::string must_be = what + " must be 8- or 16-bit single-channel, got ";
+  GrayImage out;
   if (IsPng(data, size)) {
     if (const auto wh = PngHeaderSize(data, size))
-      CheckLimits(name, "label image", wh->first, wh->second, limits, true);
+      CheckLimits(name, what.c_str(), wh->first, wh->second, limits, true);
     auto check = [&](const PngHeader& h) {
-      CheckLimits(name, "label image", h.width, h.height, limits, true);
-      if (h.color_type != PNG_COLOR_TYPE_GRAY) {
-        throw BadFrameError(
-            name, "label image must be 8- or 16-bit single-channel, got " + PngTypeText(h));
-      }
+      CheckLimits(name, what.c_str(), h.width, h.height, limits, true);
+      if (h.color_type != PNG_COLOR_TYPE_GRAY) throw BadFrameError(name, must_be + PngTypeText(h));
     };
     // Peek at the bit depth first: 16-bit ids decode in place, 8-bit ids are widened.
     PngReader peek(data, size);
     PngHeader h;
     if (peek.ReadHeader(&h) && h.bit_depth == 16) {
-      return DecodePng<uint16_t>(data, size, name, PngTarget::kGray16, 1, check);
+      out.values = DecodePng<uint16_t>(data, size, name, PngTarget::kGray16, 1, check);
+      out.bit_depth = 16;
+      return out;
     }
     const Image<uint8_t> ids8 = DecodePng<uint8_t>(data, size, name, PngTarget::kGray8, 1, check);
-    Image<uint16_t> ids(ids8.width, ids8.height, 1);
-    std::copy(ids8.data.begin(), ids8.data.end(), ids.data.begin());
-    return ids;
+    out.values = Image<uint16_t>(ids8.width, ids8.height, 1);
+    std::copy(ids8.data.begin(), ids8.data.end(), out.values.data.begin());
+    return out;
   }
-  const cv::Mat m = DecodeWithOpenCv(data, size, name, "label image", limits, true);
-  if (m.channels() != 1 || (m.depth() != CV_8U && m.depth() != CV_16U)) {
-    throw BadFrameError(name,
-                        "label image must be 8- or 16-bit single-channel, got " + DescribeType(m));
+  StoredImage m = DecodeStored(data, size, name, what.c_str(), limits, true);
+  if (m.channels != 1) throw BadFrameError(name, must_be + DescribeType(m.bit_depth, m.channels));
+  out.bit_depth = m.bit_depth;
+  out.values = Image<uint16_t>(m.width, m.height, 1);
+  if (m.bit_depth == 16) {
+    out.values.data = std::move(m.samples16);
+  } else {
+    std::copy(m.samples8.begin(), m.samples8.end(), out.values.data.begin());
   }
-  cv::Mat m16;
-  m.convertTo(m16, CV_16U);
-  Image<uint16_t> ids(m16.cols, m16.rows, 1);
-  for (int v = 0; v < m16.rows; ++v) {
-    const uint16_t* row = m16.ptr<uint16_t>(v);
-    std::copy(row, row + m16.cols, ids.data.begin() + static_cast<size_t>(v) * m16.cols);
-  }
-  return ids;
+  return out;
+}
+
+GrayImage ReadGrayImage(const std::string& path, const std::string& what,
+                        const ImageLimits& limits) {
+  const std::vector<uint8_t> bytes = ReadBytes(path);
+  return DecodeGrayImage(bytes.data(), bytes.size(), path, what, limits);
+}
+
+Image<uint16_t> DecodeLabelImage(const uint8_t* data, size_t size, const std::string& name,
+                                 const ImageLimits& limits) {
+  return DecodeGrayImage(data, size, name, "label image", limits).values;
 }
 
 Image<uint16_t> ReadLabelImage(const std::string& path, const ImageLimits& limits) {
-  const std::vector<uint8_t> bytes = ReadBytes(path);
-  return DecodeLabelImage(bytes.data(), bytes.size(), path, limits);
+  return ReadGrayImage(path, "label image", limits).values;
 }
 
 namespace {
 
-/// `m` (BGR/BGRA/grey, 8-bit) to RGB8 of `width` x `height` (0: keep the size).
-ColorImage ToRgb(cv::Mat m, int width, int height, const std::string& name) {
-  int code = 0;
-  switch (m.channels()) {
-    case 1:
-      code = cv::COLOR_GRAY2RGB;
-      break;
-    case 3:
-      code = cv::COLOR_BGR2RGB;
-      break;
-    case 4:
-      code = cv::COLOR_BGRA2RGB;
-      break;
-    default:
-      throw BadFrameError(name,
-                          "colour image must have 1, 3 or 4 channels, got " + DescribeType(m));
-  }
-  if (width > 0 && height > 0 && (m.cols != width || m.rows != height)) {
-    cv::Mat resized;
-    const bool shrink = width < m.cols && height < m.rows;
-    cv::resize(m, resized, cv::Size(width, height), 0, 0,
-               shrink ? cv::INTER_AREA : cv::INTER_LINEAR);
-    m = resized;
-  }
-  // Convert straight into the result's buffer (cvtColor reuses a destination of the right size).
-  ColorImage out(m.cols, m.rows, 3);
-  cv::Mat dst(m.rows, m.cols, CV_8UC3, out.data.data());
-  cv::cvtColor(m, dst, code);
-  if (dst.ptr<uint8_t>(0) != out.data.data()) {
-    for (int v = 0; v < dst.rows; ++v) {
-      const uint8_t* row = dst.ptr<uint8_t>(v);
-      std::copy(row, row + 3 * dst.cols, out.data.begin() + static_cast<size_t>(v) * 3 * dst.cols);
-    }
+/// A decoded grey or RGB image, 8- or 16-bit, as RGB8: 16-bit samples are scaled by 255/65535
+/// and rounded (as OpenCV's convertTo did), grey is replicated to the three channels.
+ColorImage StoredToRgb(const StoredImage& m) {
+  ColorImage out(m.width, m.height, 3);
+  const size_t pixels = static_cast<size_t>(m.width) * m.height;
+  auto sample = [&](size_t i) -> uint8_t {
+    if (m.bit_depth == 8) return m.samples8[i];
+    return static_cast<uint8_t>((2 * uint32_t{m.samples16[i]} + 257) / 514);  // round(v / 257)
+  };
+  for (size_t p = 0; p < pixels; ++p) {
+    for (int c = 0; c < 3; ++c) out.data[3 * p + c] = sample(m.channels == 1 ? p : 3 * p + c);
   }
   return out;
 }
@@ -680,17 +675,13 @@ ColorImage DecodeColorImage(const uint8_t* data, size_t size, const std::string&
     return ResizedRgb(std::move(rgb), width, height);
   }
   if (size >= 3 && data[0] == 0xFF && data[1] == 0xD8 && data[2] == 0xFF) {
-    if (auto rgb = DecodeJpegRgb(data, size, name, limits)) {
-      return ResizedRgb(std::move(*rgb), width, height);
-    }
+    StoredImage rgb = DecodeJpeg(data, size, name, "colour image", limits, false, false);
+    ColorImage out(rgb.width, rgb.height, 3);
+    out.data = std::move(rgb.samples8);
+    return ResizedRgb(std::move(out), width, height);
   }
-  cv::Mat m = DecodeWithOpenCv(data, size, name, "colour image", limits, false);
-  if (m.depth() == CV_16U) {
-    m.convertTo(m, CV_8U, 1.0 / 257.0);
-  } else if (m.depth() != CV_8U) {
-    throw BadFrameError(name, "colour image must be 8- or 16-bit, got " + DescribeType(m));
-  }
-  return ToRgb(m, width, height, name);
+  const StoredImage m = DecodeStored(data, size, name, "colour image", limits, false);
+  return ResizedRgb(StoredToRgb(m), width, height);
 }
 
 ColorImage ReadColorImage(const std::string& path, int width, int height,
@@ -742,9 +733,10 @@ void WriteDepthPng(const std::string& path, const DepthImage& depth) {
 
 void WriteColorImage(const std::string& path, const ColorImage& color) {
   if (color.channels != 3) throw InputError(path, "colour image must have 3 channels");
-  cv::Mat rgb(color.height, color.width, CV_8UC3, const_cast<uint8_t*>(color.data.data()));
-  const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".png" || ext == ".PNG") {  // libpng, not OpenCV's codecs (io/png_encode.hpp)
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".png") {  // libpng, not OpenCV's codecs (io/png_encode.hpp)
     PngLayout layout;
     layout.width = color.width;
     layout.height = color.height;
@@ -752,15 +744,17 @@ void WriteColorImage(const std::string& path, const ColorImage& color) {
     WritePng(path, color.data.data(), layout);
     return;
   }
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, bgr);
-  } catch (const cv::Exception& e) {
-    throw InputError(path, std::string("cannot write colour image: ") + e.what());
+  if (ext != ".jpg" && ext != ".jpeg") {
+    throw InputError(path, "cannot write a colour image with extension '" + ext +
+                               "': expected .png, .jpg or .jpeg");
   }
-  if (!ok) throw InputError(path, "cannot write colour image");
+  std::string bytes;
+  try {
+    bytes = EncodeJpeg(color, kJpegQuality);
+  } catch (const std::exception& e) {
+    throw InputError(path, std::string("cannot encode JPEG: ") + e.what());
+  }
+  WriteFileAtomically(path, bytes);
 }
 
 }  // namespace strux::io

@@ -1,14 +1,14 @@
 #pragma once
 /// \file image_io.hpp
 /// Decoding of depth, label and colour images into strux's core image types, with checks that
-/// name the file and the problem (BadFrameError). OpenCV and libpng stay inside io/; callers see
-/// strux types only.
+/// name the file and the problem (BadFrameError). libpng, libjpeg and the PGM/PPM and BMP
+/// decoders (io/pnm_bmp.hpp) stay inside io/; callers see strux types only.
 ///
 /// Sizes are checked from the file's header (PNG IHDR, JPEG SOF, PGM/PPM header) against
 /// ImageLimits before any pixel buffer is allocated, so a small file whose header claims
 /// 65536x65536 fails in microseconds instead of allocating gigabytes. PNG is decoded with libpng
-/// directly (see image_io.cpp for why not through OpenCV); JPEG, BMP and PGM/PPM go through
-/// OpenCV after their header is checked; other formats are refused.
+/// and JPEG with libjpeg (see image_io.cpp for why not through OpenCV), binary PGM/PPM and
+/// uncompressed BMP by io/pnm_bmp.cpp; other formats are refused. No OpenCV codec is used.
 
 #include <cstddef>
 #include <cstdint>
@@ -63,7 +63,23 @@ Image<uint16_t> DecodeLabelImage(const uint8_t* data, size_t size, const std::st
 /// Reads the regular file at `path` and decodes it with DecodeLabelImage.
 Image<uint16_t> ReadLabelImage(const std::string& path, const ImageLimits& limits = {});
 
-/// Decodes the colour image in `data` (PNG, JPEG, ...) to RGB8. Grey and RGBA images are
+/// A single-channel image and the sample size it was stored with.
+struct GrayImage {
+  Image<uint16_t> values;  ///< Samples as stored (8-bit ones widened, not rescaled).
+  int bit_depth = 8;       ///< Bits per stored sample: 8 or 16.
+};
+
+/// DecodeLabelImage that also reports the stored bit depth (for images that must be 8- or
+/// 16-bit: confidences, instance ids, masks); `what` names the image in errors ("confidence
+/// image must be 8- or 16-bit single-channel, got ...").
+GrayImage DecodeGrayImage(const uint8_t* data, size_t size, const std::string& name,
+                          const std::string& what, const ImageLimits& limits = {});
+
+/// Reads the regular file at `path` and decodes it with DecodeGrayImage.
+GrayImage ReadGrayImage(const std::string& path, const std::string& what,
+                        const ImageLimits& limits = {});
+
+/// Decodes the colour image in `data` (PNG, JPEG, PPM/PGM, BMP) to RGB8. Grey and RGBA images are
 /// converted, 16-bit colour is scaled to 8 bits. When `width`/`height` are > 0 and differ from
 /// the image's, it is resized to them (area interpolation). `limits.max_pixels` applies to the
 /// stored image (its expected size is not enforced: callers resize). Throws BadFrameError naming
@@ -87,7 +103,9 @@ void CheckDepthPlausible(const DepthImage& depth, const std::string& path);
 /// Writes `depth.raw` as a 16-bit PNG at `path`. Throws InputError when it cannot be written.
 void WriteDepthPng(const std::string& path, const DepthImage& depth);
 
-/// Writes the RGB8 `color` as PNG/JPEG (by extension) at `path`. Throws InputError on failure.
+/// Writes the RGB8 `color` at `path` (replaced atomically) as PNG (libpng) or JPEG (libjpeg,
+/// quality 95), chosen by the extension: .png, .jpg or .jpeg, any case. Throws InputError for
+/// another extension or when it cannot be written.
 void WriteColorImage(const std::string& path, const ColorImage& color);
 
 }  // namespace strux::io

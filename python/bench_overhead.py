@@ -11,10 +11,11 @@ copy), and once through the C++ ProcessFrame call alone, timed in C++
 (Pipeline._time_process_frame). Every pipeline is reset before each call, so each call is the
 first frame of a sequence, as in the cold runs.
 
-Cold (a new process each run, interleaved): `python3 -c "import strux; ...process one frame"`
-against build/bin/strux-py-overhead-peer, the same work through the C++ API in a program of its
-own; wall time from launch to exit, both including the loading of the shared libraries (OpenCV
-and its dependencies) and the reading of the frame.
+Cold (a new process each run, interleaved): build/bin/strux-py-overhead-peer, the same work
+through the C++ API in a program of its own, wall time from launch to exit (loading its shared
+libraries and reading the frame included), against (1) `import strux` + open + process one
+frame timed inside a fresh interpreter that has numpy imported, and (2) the whole
+`python3 -c "import strux; ...process one frame"` process, interpreter and numpy included.
 """
 
 import argparse
@@ -51,6 +52,15 @@ COLD_PY = ("import sys, strux; ds = strux.open_dataset(sys.argv[1]); "
            "print(len(r.components))")
 
 
+# The same work timed inside the fresh process, from before `import strux` to the result:
+# what `import strux` and one frame cost a user whose interpreter (and numpy, which every
+# caller of a numpy API has imported) is already running.
+COLD_PY_INNER = ("import sys, time, numpy; t0 = time.perf_counter(); import strux; "
+                 "ds = strux.open_dataset(sys.argv[1]); "
+                 "r = strux.Pipeline(gravity=ds.gravity).process(ds[int(sys.argv[2])]); "
+                 "print(len(r.components), (time.perf_counter() - t0) * 1e3)")
+
+
 def run_ms(cmd):
     """Wall time of `cmd` from launch to exit (ms) and its stdout."""
     t0 = time.perf_counter()
@@ -62,14 +72,16 @@ def cold_ms(args):
     """Median wall times (ms) of the Python one-frame script and the C++ peer, interleaved;
     both must find the same number of components."""
     peer = pathlib.Path(args.peer) if args.peer else HERE.parent / "build" / "bin" / "strux-py-overhead-peer"
-    py, cpp = [], []
+    py, inner, cpp = [], [], []
     for _ in range(args.cold_runs):
         ms_py, out_py = run_ms([sys.executable, "-c", COLD_PY, args.dataset, str(args.frame)])
+        _, out_inner = run_ms([sys.executable, "-c", COLD_PY_INNER, args.dataset, str(args.frame)])
         ms_cpp, out_cpp = run_ms([str(peer), args.dataset, str(args.frame)])
-        assert out_py.split()[0] == out_cpp.split()[0], (out_py, out_cpp)
+        assert out_py.split()[0] == out_cpp.split()[0] == out_inner.split()[0], (out_py, out_cpp)
         py.append(ms_py)
+        inner.append(float(out_inner.split()[1]))
         cpp.append(ms_cpp)
-    return statistics.median(py), statistics.median(cpp)
+    return statistics.median(py), statistics.median(inner), statistics.median(cpp)
 
 
 def main():
@@ -103,7 +115,9 @@ def main():
     print(f"| C++ Pipeline::ProcessFrame (timed in C++) | {m_cpp:.2f} | 1.000 |")
     print(f"| Python process(rgb, depth, K, pose=...) from numpy | {m_arr:.2f} | {m_arr / m_cpp:.3f} |")
     print(f"| Python process(frame) (strux.Frame) | {m_frame:.2f} | {m_frame / m_cpp:.3f} |")
-    c_py, c_cpp = cold_ms(args)
+    c_py, c_inner, c_cpp = cold_ms(args)
+    print(f"| cold: `import strux` + open + process(ds[i]), timed in the fresh process | "
+          f"{c_inner:.1f} | {c_inner / c_cpp:.3f} |")
     print(f"| cold: python3 -c 'import strux; ... process(ds[i])' (whole process) | {c_py:.1f} | "
           f"{c_py / c_cpp:.3f} |")
     print(f"| cold: strux-py-overhead-peer, C++ API (whole process) | {c_cpp:.1f} | 1.000 |")

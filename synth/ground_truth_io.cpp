@@ -1,11 +1,13 @@
 #include "synth/ground_truth_io.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
+#include <utility>
 
 #include "io/errors.hpp"
+#include "io/image_io.hpp"
 
 namespace strux::synth {
 
@@ -149,26 +151,25 @@ std::string GroundTruthImagePath(const std::string& dir, const std::string& kind
 }
 
 namespace {
-template <typename T>
-Image<T> ReadGray(const std::string& path, int depth) {
-  const cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (m.empty()) throw io::BadFrameError(path, "missing or unreadable image");
-  if (m.channels() != 1 || m.depth() != depth) {
-    throw io::BadFrameError(path, std::string("expected a single-channel ") +
-                                      (depth == CV_16U ? "16-bit" : "8-bit") + " image");
+/// The single-channel image at `path`, which must be stored with `bit_depth` bits per sample.
+io::GrayImage ReadGray(const std::string& path, int bit_depth) {
+  io::GrayImage m = io::ReadGrayImage(path, "ground-truth image");
+  if (m.bit_depth != bit_depth) {
+    throw io::BadFrameError(path, "expected a single-channel " + std::to_string(bit_depth) +
+                                      "-bit image, found " + std::to_string(m.bit_depth) + "-bit");
   }
-  Image<T> img(m.cols, m.rows, 1);
-  for (int v = 0; v < m.rows; ++v) {
-    const T* row = m.ptr<T>(v);
-    std::copy(row, row + m.cols, img.data.begin() + static_cast<ptrdiff_t>(v) * m.cols);
-  }
-  return img;
+  return m;
 }
 }  // namespace
 
 Image<uint16_t> ReadInstanceImage(const std::string& path) {
-  return ReadGray<uint16_t>(path, CV_16U);
+  return std::move(ReadGray(path, 16).values);
 }
-Image<uint8_t> ReadLabelImage(const std::string& path) { return ReadGray<uint8_t>(path, CV_8U); }
+Image<uint8_t> ReadLabelImage(const std::string& path) {
+  const io::GrayImage m = ReadGray(path, 8);
+  Image<uint8_t> img(m.values.width, m.values.height, 1);
+  std::copy(m.values.data.begin(), m.values.data.end(), img.data.begin());
+  return img;
+}
 
 }  // namespace strux::synth

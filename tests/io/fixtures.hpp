@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -20,6 +21,25 @@
 namespace strux::testing {
 
 namespace fs = std::filesystem;
+
+/// Runs `fn`, expecting an E (an io::InputError type) whose path is `path` and whose message holds
+/// every `parts`.
+template <typename E>
+void ExpectError(const std::function<void()>& fn, const std::string& path,
+                 const std::vector<std::string>& parts) {
+  try {
+    fn();
+    ADD_FAILURE() << "no exception; expected one naming " << path;
+  } catch (const E& e) {
+    EXPECT_EQ(e.path(), path) << e.what();
+    for (const auto& p : parts) {
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos)
+          << "'" << p << "' not in " << e.what();
+    }
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "wrong exception type: " << e.what();
+  }
+}
 
 /// A fresh temporary folder, removed (recursively) on destruction.
 class TempDir {

@@ -25,26 +25,9 @@ namespace strux::io {
 namespace {
 
 namespace fs = std::filesystem;
+using strux::testing::ExpectError;
 using strux::testing::TempDir;
 using strux::testing::WriteText;
-
-/// Runs `fn`, expecting an E whose path is `path` and whose message holds every `parts`.
-template <typename E>
-void ExpectError(const std::function<void()>& fn, const std::string& path,
-                 const std::vector<std::string>& parts) {
-  try {
-    fn();
-    ADD_FAILURE() << "no exception; expected one naming " << path;
-  } catch (const E& e) {
-    EXPECT_EQ(e.path(), path) << e.what();
-    for (const auto& p : parts) {
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos)
-          << "'" << p << "' not in " << e.what();
-    }
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "wrong exception type: " << e.what();
-  }
-}
 
 std::vector<uint8_t> Encode(const cv::Mat& m, const char* ext = ".png") {
   std::vector<uint8_t> bytes;
@@ -359,15 +342,23 @@ TEST(ImageDecoding, RealDepthPngMatchesOpenCv) {
   EXPECT_TRUE(std::equal(c.data.begin(), c.data.end(), rgb.data));
 }
 
-// The NYU raw PGM/PPM and SUN JPEG users bring pass the strict header checks and decode.
+// The NYU raw PGM/PPM and SUN JPEG users bring pass the strict header checks and decode, the
+// PGM/PPM exactly as OpenCV decodes them.
 TEST(ImageDecoding, RealPnmAndJpegSamplesDecode) {
   const std::string dir = std::string(STRUX_SHARED_DATA_DIR) + "/single-frames";
   if (!fs::exists(dir + "/nyu/NYU_depth.pgm")) GTEST_SKIP() << "shared data not found: " << dir;
   const DepthImage d = ReadDepthImage(dir + "/nyu/NYU_depth.pgm", 1000.0);
   EXPECT_EQ(d.width(), 640);
   EXPECT_EQ(d.height(), 480);
+  // strux's PGM/PPM decoder (io/pnm_bmp.hpp) reads them exactly as OpenCV does.
+  const cv::Mat ref = cv::imread(dir + "/nyu/NYU_depth.pgm", cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(ref.type(), CV_16UC1);
+  EXPECT_TRUE(std::equal(d.raw.data.begin(), d.raw.data.end(), ref.ptr<uint16_t>(0)));
   const ColorImage c = ReadColorImage(dir + "/nyu/NYU_color.ppm");
   EXPECT_EQ(c.width, 640);
+  cv::Mat rgb;
+  cv::cvtColor(cv::imread(dir + "/nyu/NYU_color.ppm", cv::IMREAD_COLOR), rgb, cv::COLOR_BGR2RGB);
+  EXPECT_TRUE(std::equal(c.data.begin(), c.data.end(), rgb.data));
   const ColorImage j = ReadColorImage(dir + "/sun/SUN_color.jpg");
   EXPECT_EQ(ReadImageHeaderSize(dir + "/sun/SUN_color.jpg"), std::make_pair(j.width, j.height));
 }
