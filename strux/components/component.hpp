@@ -24,7 +24,7 @@ enum class RejectReason {
   kNotBuildingClass,      ///< Dangling removal: its label is not wall or floor.
   kOblique,               ///< Geometry-only labelling: neither horizontal nor vertical.
   kUpUnknown,             ///< Geometry-only labelling: no up known yet and the view is ambiguous
-                          ///< (a tilted camera; gravity.label_when_up_unknown off).
+                          ///< (a tilted camera; gravity.label_when_up_unknown off, the default).
   kFloorNotHorizontal,    ///< A floor whose normal is tilted from up beyond tolerance.
   kFloorNotBelowCamera,   ///< A floor that faces down or is not below the camera.
   kAboveFloor,            ///< Horizontal, but more than a step above the floor (table, bed).

@@ -49,9 +49,10 @@
 /// moved by the poses when there are any) and becomes the carried up after confirm_frames
 /// frames, so the camera may tilt beyond init_max_tilt_deg meanwhile. Ambiguous views (a
 /// strongly tilted camera seeing a desk or a corner) give camera -y with source kPrior, which
-/// the caller should treat as "up unknown" (the pipeline estimates it from that frame alone,
-/// EstimateUp). Frames are otherwise trusted as seen: the carried
-/// up lags the camera by the rotation since the last frame with evidence.
+/// the caller should treat as "up unknown" (the pipeline labels nothing in that frame, or, with
+/// label_when_up_unknown, estimates up from that frame alone, EstimateUp). Frames are otherwise
+/// trusted as seen: the carried up lags the camera by the rotation since the last frame with
+/// evidence.
 ///
 /// Single-threaded; Update must be called in frame order. Core only (Eigen and std).
 
@@ -70,12 +71,16 @@ namespace strux::components {
 
 /// Configuration of GravityTracker. Angles in degrees, areas in m^2.
 struct GravityConfig {
-  /// `none` without gravity: when neither the sequence nor a confirmed view gives up
-  /// (GravitySource::kPrior: a cold start, a single frame), label planes from the per-frame
-  /// estimate anyway (true) or label nothing in that frame (false). False removes the remaining
-  /// desks-as-walls of the first frames of tilted walks, but also every label of a single upright
-  /// frame (its view is not confirmed), so it is off by default.
-  bool label_when_up_unknown = true;
+  /// `none` without gravity: when neither the sequence nor this frame's view gives up
+  /// (GravitySource::kPrior: no carried up and an ambiguous view, e.g. a tilted camera that sees
+  /// a desk or a corner), label planes from the per-frame camera -y estimate anyway (true) or
+  /// label nothing in that frame and reject its planes as up_unknown (false, the default: a
+  /// missing label rather than a desk called wall). On eight tilted walks false removes every
+  /// desk-as-wall and wall-as-floor at equal or better F1; on upright presets, the real kitchen
+  /// and the shared single frames it changes nothing. Its cost: a single view that the tracker
+  /// finds ambiguous although upright (a wall and cupboard fronts dominating a small floor) gets
+  /// no labels without --gravity (docs/benchmarks.md).
+  bool label_when_up_unknown = false;
   double min_plane_area_m2 = 0.25;        ///< Planes smaller than this (extent major x minor) are
                                           ///< not evidence of up, m^2.
   double max_plane_weight_m2 = 6.0;       ///< A plane's weight is its area capped at this, m^2.

@@ -22,6 +22,14 @@ using semantics::SemanticClass;
 
 PinholeCamera Cam() { return PinholeCamera{}.Scaled(320, 240); }
 
+/// A pipeline config that labels a `none` frame from its own up estimate when the gravity
+/// tracker has none (gravity.label_when_up_unknown): for tests of the validation of one view.
+PipelineConfig UpFromThisFrame() {
+  PipelineConfig c;
+  c.gravity.label_when_up_unknown = true;
+  return c;
+}
+
 /// Frames of the analytic kitchen along a short pan; labels rendered with 3% label noise.
 std::vector<testing::LabelledFrame> KitchenSequence(int n) {
   std::vector<testing::LabelledFrame> seq;
@@ -167,10 +175,11 @@ TEST(Pipeline, FreeTopMemoryRejectsCupboardFrontWhoseTopLeftTheView) {
 }
 
 /// Without segmentation (the `none` ablation) the table top is still no floor (it is a step
-/// above the floor, and 0.75 m below a camera at 1.5 m: under its height prior).
+/// above the floor, and 0.75 m below a camera at 1.5 m: under its height prior). Up from this
+/// frame alone (the tracker finds the view ambiguous: GeometryOnlyLabelsNothingWithoutUp).
 TEST(Pipeline, GeometryOnlyRejectsTableTop) {
   const auto seq = KitchenSequence(1);
-  Pipeline p(PipelineConfig{}, ClassMap::Preset("nyu40"));
+  Pipeline p(UpFromThisFrame(), ClassMap::Preset("nyu40"));
   const FrameResult r = p.ProcessFrame(seq[0].frame, semantics::LabelMap{});
   EXPECT_FALSE(r.has_segmentation);
   EXPECT_EQ(r.up_source, components::UpSource::kFloor);
@@ -196,7 +205,7 @@ TEST(Pipeline, GeometryOnlyRejectsTableTop) {
 /// in front of the wall) is rejected with a reason, and the wall behind it is kept.
 TEST(Pipeline, GeometryOnlyRejectsTheCupboardFrontKeepsTheWall) {
   const auto seq = KitchenSequence(1);
-  Pipeline p(PipelineConfig{}, ClassMap::Preset("nyu40"));
+  Pipeline p(UpFromThisFrame(), ClassMap::Preset("nyu40"));
   const FrameResult r = p.ProcessFrame(seq[0].frame, semantics::LabelMap{});
   const auto scene = testing::KitchenScene();
   auto label_of = [&](int plane) {
@@ -219,14 +228,17 @@ TEST(Pipeline, GeometryOnlyRejectsTheCupboardFrontKeepsTheWall) {
   EXPECT_TRUE(front_rejected);
 }
 
-/// With gravity.label_when_up_unknown off, a `none` frame without any known up (one unposed
-/// view: nothing confirmed yet) labels nothing: every plane is rejected as up_unknown.
-TEST(Pipeline, GeometryOnlyLabelsNothingWithoutUpWhenAsked) {
+/// By default (gravity.label_when_up_unknown off), a `none` frame without any known up and
+/// with a view the gravity tracker finds ambiguous labels nothing: every plane is rejected as
+/// up_unknown. This kitchen view is such a view although the camera is pitched only 13 deg: the
+/// big wall and the cupboard front outweigh the floor, and an axis tilted by 30 deg about the
+/// wall's normal keeps them vertical. The option labels it from the per-frame estimate.
+TEST(Pipeline, GeometryOnlyLabelsNothingWithoutUp) {
   const auto seq = KitchenSequence(1);
   RgbdFrame f = seq[0].frame;
   f.T_world_camera.reset();
-  PipelineConfig cfg;
-  cfg.gravity.label_when_up_unknown = false;
+  const PipelineConfig cfg;
+  ASSERT_FALSE(cfg.gravity.label_when_up_unknown);
   Pipeline p(cfg, ClassMap::Preset("nyu40"));
   const FrameResult r = p.ProcessFrame(f, semantics::LabelMap{});
   ASSERT_FALSE(r.planes.empty());
@@ -234,8 +246,7 @@ TEST(Pipeline, GeometryOnlyLabelsNothingWithoutUpWhenAsked) {
   EXPECT_TRUE(r.components.empty());
   ASSERT_EQ(r.rejected.size(), r.planes.size());
   for (const auto& rj : r.rejected) EXPECT_EQ(rj.reason, components::RejectReason::kUpUnknown);
-  // The default labels from the per-frame estimate: the floor and the wall are found.
-  Pipeline q(PipelineConfig{}, ClassMap::Preset("nyu40"));
+  Pipeline q(UpFromThisFrame(), ClassMap::Preset("nyu40"));
   EXPECT_FALSE(q.ProcessFrame(f, semantics::LabelMap{}).components.empty());
 }
 
@@ -479,7 +490,7 @@ TEST(Pipeline, TiltedCameraWithoutGravityKeepsTheTableTopHorizontal) {
               45.0)
         << posed;
   }
-  // The trap: the last view without the sequence (the tracker has no evidence, per-frame up).
+  // The trap: the last view without the sequence (the tracker has no evidence, this view only).
   Pipeline cold(PipelineConfig{}, ClassMap::Preset("nyu40"));
   const auto last = testing::RenderLabelled(scene, Cam(), poses.back(), 0);
   EXPECT_GT(
