@@ -220,18 +220,60 @@ struct Losses {
   std::unique_ptr<ceres::LossFunction> rgbd, mono, plane, point_on_plane;
 };
 
+/// A whitened cost function whose residuals and Jacobians are multiplied by `scale` (set between
+/// robust passes): the factor with all its sigmas divided by `scale`.
+class ScaledCost final : public ceres::CostFunction {
+ public:
+  explicit ScaledCost(std::unique_ptr<ceres::CostFunction> cost) : cost_(std::move(cost)) {
+    set_num_residuals(cost_->num_residuals());
+    *mutable_parameter_block_sizes() = cost_->parameter_block_sizes();
+  }
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    if (!cost_->Evaluate(parameters, residuals, jacobians)) return false;
+    if (scale == 1.0) return true;
+    const int n = num_residuals();
+    for (int i = 0; i < n; ++i) residuals[i] *= scale;
+    if (jacobians == nullptr) return true;
+    for (size_t b = 0; b < parameter_block_sizes().size(); ++b) {
+      if (jacobians[b] == nullptr) continue;
+      for (int i = 0; i < n * parameter_block_sizes()[b]; ++i) jacobians[b][i] *= scale;
+    }
+    return true;
+  }
+  /// The unscaled factor.
+  const ceres::CostFunction& base() const { return *cost_; }
+  double scale = 1.0;  ///< Multiplies the whitened residuals (1 / the sigma inflation).
+
+ private:
+  std::unique_ptr<ceres::CostFunction> cost_;
+};
+
+/// The residuals of one plane landmark of one kind (its observations, or its points on it),
+/// whose common noise inflation is estimated from their residuals
+/// (BaConfig::plane_noise_from_residuals).
+struct NoiseGroup {
+  int plane_id = 0;
+  bool points = false;      ///< Point-on-plane residuals (else plane observations).
+  int residuals = 0;        ///< Scalar residuals in the group.
+  double chi2 = 0.0;        ///< Sum of their unscaled whitened squares at the last estimate.
+  double inflation = 1.0;   ///< Sigma multiplier in use (>= 1).
+  double redundancy = 0.0;  ///< Expected chi2 of its residuals for a correct sigma.
+};
+
 /// One residual block, built once and added to the Ceres problem of every robust pass.
 struct ResidualSpec {
   std::unique_ptr<ceres::CostFunction> cost;
   ceres::LossFunction* loss = nullptr;  ///< Not owned; nullptr = plain least squares.
   std::vector<double*> blocks;
   int observation = -1;  ///< Index into BaProblem::observations, -1 for other residuals.
+  int noise_group = -1;  ///< Index into the NoiseGroups (cost is then a ScaledCost), else -1.
 };
 
 void Push(std::vector<ResidualSpec>* specs, ceres::CostFunction* cost, ceres::LossFunction* loss,
-          std::vector<double*> blocks, int observation = -1) {
-  specs->push_back(
-      {std::unique_ptr<ceres::CostFunction>(cost), loss, std::move(blocks), observation});
+          std::vector<double*> blocks, int observation = -1, int noise_group = -1) {
+  specs->push_back({std::unique_ptr<ceres::CostFunction>(cost), loss, std::move(blocks),
+                    observation, noise_group});
 }
 
 // -------------------------------------------------------------------------- residual terms
@@ -274,20 +316,36 @@ void AddPointResiduals(const BaProblem& p, const Losses& losses, BaState* s,
   }
 }
 
+/// Index of the noise group of (plane_id, points), created on first use.
+int GroupOf(int plane_id, bool points, std::vector<NoiseGroup>* groups,
+            std::unordered_map<long long, int>* index) {
+  const long long key = 2LL * plane_id + (points ? 1 : 0);
+  const auto [it, inserted] = index->emplace(key, static_cast<int>(groups->size()));
+  if (inserted) groups->push_back({plane_id, points});
+  return it->second;
+}
+
 void AddPlaneResiduals(const BaProblem& p, const BaConfig& config, const Losses& losses, BaState* s,
-                       std::vector<ResidualSpec>* specs) {
+                       std::vector<ResidualSpec>* specs, std::vector<NoiseGroup>* groups) {
+  std::unordered_map<long long, int> index;
+  const auto add = [&](ceres::CostFunction* cost, ceres::LossFunction* loss,
+                       std::vector<double*> blocks, int plane_id, bool points) {
+    const int g = GroupOf(plane_id, points, groups, &index);
+    (*groups)[static_cast<size_t>(g)].residuals += cost->num_residuals();
+    Push(specs, new ScaledCost(std::unique_ptr<ceres::CostFunction>(cost)), loss, std::move(blocks),
+         -1, g);
+  };
   if (config.use_plane_observations) {
     for (const BaPlaneObservation& o : p.plane_observations) {
-      Push(specs,
-           new PlaneObservationFactor(o.plane_cam,
-                                      PlaneSqrtInformation(o.sigma_normal_rad, o.sigma_offset_m)),
-           losses.plane.get(), {s->Pose(o.pose_id), s->PlaneBlock(o.plane_id)});
+      add(new PlaneObservationFactor(o.plane_cam,
+                                     PlaneSqrtInformation(o.sigma_normal_rad, o.sigma_offset_m)),
+          losses.plane.get(), {s->Pose(o.pose_id), s->PlaneBlock(o.plane_id)}, o.plane_id, false);
     }
   }
   if (config.use_points_on_planes) {
     for (const BaPointOnPlane& m : p.points_on_planes) {
-      Push(specs, new PointOnPlaneFactor(m.sigma_m), losses.point_on_plane.get(),
-           {s->Point(m.point_id), s->PlaneBlock(m.plane_id)});
+      add(new PointOnPlaneFactor(m.sigma_m), losses.point_on_plane.get(),
+          {s->Point(m.point_id), s->PlaneBlock(m.plane_id)}, m.plane_id, true);
     }
   }
 }
@@ -615,6 +673,132 @@ bool RejectOutliers(const BaProblem& p, const BaConfig& config,
   return changed;
 }
 
+/// Per noise group, the sum of the unscaled whitened squares of its residuals at the current
+/// state (residuals that cannot be evaluated are left out).
+void GroupChi2(const std::vector<ResidualSpec>& specs, std::vector<NoiseGroup>* groups) {
+  for (NoiseGroup& g : *groups) g.chi2 = 0.0;
+  std::array<double, 3> r;
+  for (const ResidualSpec& spec : specs) {
+    if (spec.noise_group < 0) continue;
+    const auto& cost = static_cast<const ScaledCost&>(*spec.cost).base();
+    if (!cost.Evaluate(spec.blocks.data(), r.data(), nullptr)) continue;
+    double sq = 0.0;
+    for (int i = 0; i < cost.num_residuals(); ++i)
+      sq += r[static_cast<size_t>(i)] * r[static_cast<size_t>(i)];
+    if (std::isfinite(sq)) (*groups)[static_cast<size_t>(spec.noise_group)].chi2 += sq;
+  }
+}
+
+/// Reference variance factor of the point observations: chi2 / dof of the inliers, dof = their
+/// residuals minus the free points' and poses' freedom; 1 when not determined.
+double PointReferenceVariance(const BaProblem& p, const std::vector<ResidualSpec>& specs,
+                              const std::vector<bool>& inlier, const BaState& s) {
+  double chi2 = 0.0;
+  int residuals = 0;
+  std::array<double, 3> r;
+  for (const ResidualSpec& spec : specs) {
+    if (spec.observation < 0 || !inlier[static_cast<size_t>(spec.observation)]) continue;
+    if (!spec.cost->Evaluate(spec.blocks.data(), r.data(), nullptr)) continue;
+    const bool depth = p.observations[static_cast<size_t>(spec.observation)].depth_m > 0.0;
+    chi2 += r[0] * r[0] + r[1] * r[1] + (depth ? r[2] * r[2] : 0.0);
+    residuals += depth ? 3 : 2;
+  }
+  const auto free_count = [](const std::vector<bool>& fixed) {
+    return static_cast<int>(std::count(fixed.begin(), fixed.end(), false));
+  };
+  const int dof = residuals - 3 * free_count(s.point_fixed) - 6 * free_count(s.pose_fixed);
+  return dof > 0 && chi2 > 0.0 ? chi2 / dof : 1.0;
+}
+
+/// Information (J^T J of the whitened point observations, Huber weights aside) of every free point
+/// block that inlier observations constrain.
+std::unordered_map<const double*, Eigen::Matrix3d> PointInformation(
+    const std::vector<ResidualSpec>& specs, const std::vector<bool>& inlier) {
+  std::unordered_map<const double*, Eigen::Matrix3d> info;
+  std::array<double, 3> r;
+  Eigen::Matrix<double, 3, kPoseParams, Eigen::RowMajor> J_pose;
+  Eigen::Matrix<double, 3, 3, Eigen::RowMajor> J_point;
+  for (const ResidualSpec& spec : specs) {
+    if (spec.observation < 0 || spec.blocks.size() != 2 ||
+        !inlier[static_cast<size_t>(spec.observation)])
+      continue;
+    double* jacobians[2] = {J_pose.data(), J_point.data()};
+    if (!spec.cost->Evaluate(spec.blocks.data(), r.data(), jacobians)) continue;
+    auto [it, inserted] = info.emplace(spec.blocks[1], Eigen::Matrix3d::Zero());
+    it->second += J_point.transpose() * J_point;
+  }
+  return info;
+}
+
+/// Expected whitened chi2 of every noise group for a correct sigma (Foerstner's redundancy):
+/// residuals - 3 (the plane's freedom) for plane observations; for a point on a plane r =
+/// 1 / (1 + n^T H_p^-1 n / sigma^2), the share of the distance its own observations (H_p) do
+/// not absorb, summed over the group (1 for a fixed or otherwise unconstrained point).
+void GroupRedundancy(const std::vector<ResidualSpec>& specs, const std::vector<bool>& inlier,
+                     std::vector<NoiseGroup>* groups) {
+  const auto info = PointInformation(specs, inlier);
+  for (NoiseGroup& g : *groups) g.redundancy = g.points ? 0.0 : g.residuals - 3.0;
+  for (const ResidualSpec& spec : specs) {
+    if (spec.noise_group < 0) continue;
+    NoiseGroup& g = (*groups)[static_cast<size_t>(spec.noise_group)];
+    if (!g.points) continue;
+    const auto it = info.find(spec.blocks[0]);
+    double absorbed = 0.0;
+    if (it != info.end()) {
+      // Whitened Jacobian of the distance residual with respect to the point: n / sigma.
+      double r;
+      Eigen::Matrix<double, 1, 3, Eigen::RowMajor> J_point;
+      Eigen::Matrix<double, 1, kPlaneParams, Eigen::RowMajor> J_plane;
+      double* jacobians[2] = {J_point.data(), J_plane.data()};
+      const auto& cost = static_cast<const ScaledCost&>(*spec.cost).base();
+      if (cost.Evaluate(spec.blocks.data(), &r, jacobians)) {
+        const Eigen::LDLT<Eigen::Matrix3d> ldlt(it->second);
+        if (ldlt.info() == Eigen::Success && ldlt.isPositive())
+          absorbed = std::max(0.0, (J_point * ldlt.solve(J_point.transpose()))(0, 0));
+      }
+    }
+    g.redundancy += 1.0 / (1.0 + absorbed);
+  }
+}
+
+/// Variance-component estimation (Foerstner) of the plane terms, one step: each noise group's
+/// variance factor chi2 / redundancy, relative to the point observations' (the reference the
+/// solution is weighted against), inflates its sigmas by its square root when above 1; a group
+/// with less than config.plane_noise_min_dof redundancy keeps 1. A landmark's points on it are
+/// inflated at least as much as its observations: their residuals are mostly absorbed by the
+/// free points, so a biased plane shows in its observations first. Writes the scales into the
+/// ScaledCosts; returns whether an inflation changed by more than 5 %.
+bool UpdatePlaneNoise(const BaConfig& config, const BaProblem& p,
+                      const std::vector<ResidualSpec>& specs, const std::vector<bool>& inlier,
+                      const BaState& s, std::vector<NoiseGroup>* groups) {
+  GroupChi2(specs, groups);
+  GroupRedundancy(specs, inlier, groups);
+  const double reference = PointReferenceVariance(p, specs, inlier, s);
+  std::unordered_map<int, double> observation_inflation;
+  std::vector<double> inflation(groups->size(), 1.0);
+  for (size_t i = 0; i < groups->size(); ++i) {
+    const NoiseGroup& g = (*groups)[i];
+    if (g.redundancy >= config.plane_noise_min_dof)
+      inflation[i] = std::sqrt(std::max(1.0, g.chi2 / g.redundancy / reference));
+    if (!g.points) observation_inflation[g.plane_id] = inflation[i];
+  }
+  bool changed = false;
+  for (size_t i = 0; i < groups->size(); ++i) {
+    NoiseGroup& g = (*groups)[i];
+    const auto it = observation_inflation.find(g.plane_id);
+    if (g.points && it != observation_inflation.end())
+      inflation[i] = std::max(inflation[i], it->second);
+    changed = changed || std::abs(inflation[i] / g.inflation - 1.0) > 0.05;
+    g.inflation = inflation[i];
+  }
+  for (const ResidualSpec& spec : specs) {
+    if (spec.noise_group < 0) continue;
+    static_cast<ScaledCost&>(*spec.cost).scale =
+        1.0 / (*groups)[static_cast<size_t>(spec.noise_group)].inflation;
+  }
+  return changed;
+}
+
 BaResult WriteResult(const BaProblem& p, BaState* s, std::vector<bool> inlier) {
   BaResult result;
   result.poses = p.poses;
@@ -664,6 +848,8 @@ void BaConfig::Validate() const {
   if (!std::isfinite(huber_delta_plane)) {
     Fail(Field("BaConfig.huber_delta_plane"), "must be finite");
   }
+  RequirePositive(plane_noise_min_dof, Field("BaConfig.plane_noise_min_dof"));
+  if (plane_noise_passes < 1) Fail(Field("BaConfig.plane_noise_passes"), "must be >= 1");
   if (!std::isfinite(huber_delta_point_on_plane)) {
     Fail(Field("BaConfig.huber_delta_point_on_plane"), "must be finite");
   }
@@ -678,7 +864,8 @@ BaResult SolveBundleAdjustment(const BaProblem& problem, const BaConfig& config)
   const Losses losses(config);
   std::vector<ResidualSpec> specs;
   AddPointResiduals(problem, losses, &state, &specs);
-  AddPlaneResiduals(problem, config, losses, &state, &specs);
+  std::vector<NoiseGroup> groups;
+  AddPlaneResiduals(problem, config, losses, &state, &specs, &groups);
   if (config.use_priors) AddPriors(problem, &state, &specs);
   if (config.use_rooms) AddRoomResiduals(problem, &state, &specs);
   AddRelativePoseResiduals(problem, &state, &specs);
@@ -687,7 +874,12 @@ BaResult SolveBundleAdjustment(const BaProblem& problem, const BaConfig& config)
   double initial_cost = 0.0, final_cost = 0.0;
   int iterations = 0;
   bool converged = false;
-  for (int pass = 0; pass < config.robust_passes; ++pass) {
+  // Plane noise estimation may need more passes than the outlier rejection alone (each pass is
+  // one variance-component step); they stop as soon as neither changes.
+  const bool estimate_noise = config.plane_noise_from_residuals && !groups.empty();
+  const int passes = estimate_noise ? std::max(config.robust_passes, config.plane_noise_passes)
+                                    : config.robust_passes;
+  for (int pass = 0; pass < passes; ++pass) {
     double* single_pose = config.fast_single_pose ? SingleFreePose(&state, specs, inlier) : nullptr;
     const PassStats stats = single_pose != nullptr
                                 ? SolveSinglePose(config, specs, inlier, single_pose)
@@ -696,10 +888,20 @@ BaResult SolveBundleAdjustment(const BaProblem& problem, const BaConfig& config)
     final_cost = stats.final_cost;
     iterations += stats.iterations;
     converged = stats.converged;
-    // Same inlier set as this pass optimised: another pass would start at its optimum.
-    if (!RejectOutliers(problem, config, specs, &inlier) && converged) break;
+    const bool reclassified = RejectOutliers(problem, config, specs, &inlier);
+    const bool reweighted =
+        estimate_noise && UpdatePlaneNoise(config, problem, specs, inlier, state, &groups);
+    // Same inlier set and weights as this pass optimised: another pass would start at its optimum.
+    if (!reclassified && !reweighted && converged) break;
   }
   BaResult result = WriteResult(problem, &state, std::move(inlier));
+  result.plane_observation_inflation.assign(problem.planes.size(), 1.0);
+  result.point_on_plane_inflation.assign(problem.planes.size(), 1.0);
+  for (const NoiseGroup& g : groups) {
+    const size_t i = static_cast<size_t>(state.plane_index.at(g.plane_id));
+    (g.points ? result.point_on_plane_inflation : result.plane_observation_inflation)[i] =
+        g.inflation;
+  }
   result.initial_cost = initial_cost;
   result.final_cost = final_cost;
   result.iterations = iterations;

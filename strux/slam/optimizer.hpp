@@ -17,6 +17,16 @@
 /// comes back when it fits again). The final classification is BaResult::observation_inlier.
 /// Passes stop early when a converged pass leaves the classification unchanged.
 ///
+/// Plane noise (BaConfig::plane_noise_from_residuals): real plane observations carry biases of
+/// their depth (range-dependent, centimetres at a few metres) that no sensor sigma describes.
+/// After each pass every plane landmark's observations, and separately its points on it, get a
+/// variance factor chi2 / redundancy (Foerstner's variance-component estimation; a point-on-
+/// plane residual's redundancy is the share its point's own observations do not absorb),
+/// relative to the point observations' factor; a factor above 1 inflates that group's sigmas by
+/// its square root for the next pass (its points on the plane at least as much as its
+/// observations). Landmarks that agree with the points keep their weight, biased ones lose it.
+/// The passes go on (up to plane_noise_passes) while an inflation changes by more than 5 %.
+///
 /// Solvers: Ceres Levenberg-Marquardt with SPARSE_SCHUR or DENSE_SCHUR (points eliminated first)
 /// when both points and other blocks are free, DENSE_QR for small problems without free points,
 /// SPARSE_NORMAL_CHOLESKY for large ones (pose graphs). A problem whose only free block is one
@@ -156,10 +166,20 @@ struct BaConfig {
   bool use_points_on_planes = true;          ///< Add the point-on-plane residuals.
   bool use_priors = true;                    ///< Add the structural priors.
   bool use_rooms = true;                     ///< Add the room-centre residuals.
-  bool fast_single_pose = true;  ///< When the only free block is one pose (motion-only), solve
-                                 ///< with a dedicated 6x6 Levenberg-Marquardt on the same
-                                 ///< residuals and kernels instead of Ceres (several times
-                                 ///< faster; max_solver_time_s and num_threads are then unused).
+  /// Estimate a noise inflation per plane landmark from its residuals after each pass
+  /// (variance-component estimation, see the file comment). Off by default: its extra passes
+  /// double the local BA's time, which costs more than it gains with threaded mapping on the
+  /// real kitchen (docs/benchmarks.md, issue 11).
+  bool plane_noise_from_residuals = false;
+  /// Passes allowed when plane terms exist (the larger of this and robust_passes; they stop
+  /// when the inflations and the inliers settle).
+  int plane_noise_passes = 5;
+  /// A group with less redundancy (expected chi2) keeps its sigmas (> 0).
+  double plane_noise_min_dof = 3.0;
+  /// When the only free block is one pose (motion-only), solve with a dedicated 6x6
+  /// Levenberg-Marquardt on the same residuals and kernels instead of Ceres (several times
+  /// faster; max_solver_time_s and num_threads are then unused).
+  bool fast_single_pose = true;
 
   /// Throws std::invalid_argument naming the first bad field.
   void Validate() const;
@@ -180,6 +200,9 @@ struct BaConfig {
     v("use_points_on_planes", self.use_points_on_planes);
     v("use_priors", self.use_priors);
     v("use_rooms", self.use_rooms);
+    v("plane_noise_from_residuals", self.plane_noise_from_residuals);
+    v("plane_noise_passes", self.plane_noise_passes);
+    v("plane_noise_min_dof", self.plane_noise_min_dof);
     v("fast_single_pose", self.fast_single_pose);
   }
 };
@@ -192,6 +215,11 @@ struct BaResult {
   std::vector<BaRoom> rooms;             ///< All rooms with optimised centres.
   std::vector<bool> observation_inlier;  ///< Per BaProblem::observations: chi-square below
                                          ///< its threshold at the end.
+  std::vector<double> plane_observation_inflation;  ///< Per BaProblem::planes: sigma multiplier
+                                                    ///< of its observations estimated after the
+                                                    ///< last pass (1 when none or off).
+  std::vector<double> point_on_plane_inflation;     ///< Per BaProblem::planes: the same for its
+                                                    ///< points on it (1 when none or off).
   double initial_cost = 0.0;  ///< Ceres cost (1/2 sum of robustified squares) before pass 1.
   double final_cost = 0.0;    ///< Ceres cost after the last pass (its inlier set).
   int iterations = 0;         ///< Levenberg-Marquardt iterations over all passes.

@@ -363,6 +363,92 @@ TEST(BundleAdjustmentTest, PlaneObservationsCorrectADriftThatTooFewPointsLeave) 
   EXPECT_LT(rot_with, 0.1);
 }
 
+// ------------------------------------------------------------------------------ plane noise
+
+/// The room seen by six poses with point noise at its sigmas, every room plane observed by every
+/// pose with noise at its sigmas and its points tied to it; plane `biased` (-1: none) has
+/// observations whose offsets are off by a different 4 to 20 sigma per pose (a range-dependent
+/// depth bias, which no plane fits all of).
+BaProblem PlaneNoiseProblem(const Scene& scene, int biased, Rng& rng) {
+  BaProblem problem = PerturbedProblem(scene, rng, 0.002, 0.01, 0.01);
+  constexpr double kSigmaNormal = 0.01, kSigmaOffset = 0.01;
+  for (size_t k = 0; k < scene.planes.size(); ++k) {
+    problem.planes.push_back({static_cast<int>(k), scene.planes[k], false});
+    for (size_t c = 0; c < scene.T_cw.size(); ++c) {
+      Plane observed = scene.planes[k].Transformed(scene.T_cw[c]);
+      observed.normal =
+          (observed.normal + kSigmaNormal * Eigen::Vector3d(rng.Normal(), rng.Normal(), 0.0))
+              .normalized();
+      observed.d += kSigmaOffset * rng.Normal();
+      if (static_cast<int>(k) == biased) observed.d += kSigmaOffset * (4.0 + 3.0 * c);
+      problem.plane_observations.push_back(
+          {static_cast<int>(c), static_cast<int>(k), observed, kSigmaNormal, kSigmaOffset});
+    }
+  }
+  for (const BaPoint& p : problem.points) {
+    problem.points_on_planes.push_back(
+        {p.id, scene.plane_of_point[static_cast<size_t>(p.id)], 0.005});
+  }
+  return problem;
+}
+
+BaConfig PlaneNoiseConfig() {
+  BaConfig config = TestConfig();
+  config.plane_noise_from_residuals = true;
+  return config;
+}
+
+TEST(BundleAdjustmentTest, PlaneNoiseKeepsTheWeightOfConsistentLandmarks) {
+  const Scene scene = MakeScene(60, 6, 70);
+  Rng rng(71);
+  const BaProblem problem = PlaneNoiseProblem(scene, -1, rng);
+  const BaResult result = SolveBundleAdjustment(problem, PlaneNoiseConfig());
+  ASSERT_EQ(result.plane_observation_inflation.size(), problem.planes.size());
+  for (size_t k = 0; k < problem.planes.size(); ++k) {
+    EXPECT_LT(result.plane_observation_inflation[k], 1.5) << "plane " << k;
+    EXPECT_LT(result.point_on_plane_inflation[k], 1.5) << "plane " << k;
+  }
+  BaConfig fixed = PlaneNoiseConfig();
+  fixed.plane_noise_from_residuals = false;
+  const BaResult without = SolveBundleAdjustment(problem, fixed);
+  for (size_t k = 0; k < problem.planes.size(); ++k) {
+    EXPECT_EQ(without.plane_observation_inflation[k], 1.0);
+  }
+  // Consistent data: the solution hardly moves.
+  EXPECT_NEAR(MaxPoseTranslationError(scene, result.poses),
+              MaxPoseTranslationError(scene, without.poses), 0.002);
+}
+
+TEST(BundleAdjustmentTest, PlaneNoiseDownWeightsABiasedLandmark) {
+  const Scene scene = MakeScene(60, 6, 72);
+  Rng rng(73);
+  const int biased = 2;
+  const BaProblem problem = PlaneNoiseProblem(scene, biased, rng);
+  const BaResult result = SolveBundleAdjustment(problem, PlaneNoiseConfig());
+  const size_t b = static_cast<size_t>(biased);
+  EXPECT_GT(result.plane_observation_inflation[b], 4.0);
+  // Its points on it lose at least as much weight as its observations.
+  EXPECT_GE(result.point_on_plane_inflation[b], result.plane_observation_inflation[b]);
+  for (size_t k = 0; k < problem.planes.size(); ++k) {
+    if (k == b) continue;
+    EXPECT_LT(result.plane_observation_inflation[k], 1.5) << "plane " << k;
+  }
+  BaConfig fixed = PlaneNoiseConfig();
+  fixed.plane_noise_from_residuals = false;
+  const BaResult without = SolveBundleAdjustment(problem, fixed);
+  const double err_with = MaxPoseTranslationError(scene, result.poses);
+  const double err_without = MaxPoseTranslationError(scene, without.poses);
+  BaConfig none = fixed;
+  none.use_plane_observations = false;
+  none.use_points_on_planes = false;
+  const double err_points_only =
+      MaxPoseTranslationError(scene, SolveBundleAdjustment(problem, none).poses);
+  // The biased plane pulls the poses at its fixed weight; down-weighted, the result is about
+  // the points' own.
+  EXPECT_LT(err_with, 0.7 * err_without);
+  EXPECT_LT(err_with, 1.1 * err_points_only);
+}
+
 // ------------------------------------------------------------------------ structural priors
 
 /// A floor and two walls estimated from points whose measurements are tilted by `tilt_rad`
@@ -612,6 +698,12 @@ TEST(BundleAdjustmentTest, InvalidProblemsAndConfigsThrowNamingTheField) {
   c = TestConfig();
   c.chi2_rgbd = -1.0;
   EXPECT_NE(message(good, c).find("BaConfig.chi2_rgbd"), std::string::npos);
+  c = TestConfig();
+  c.plane_noise_passes = 0;
+  EXPECT_NE(message(good, c).find("BaConfig.plane_noise_passes"), std::string::npos);
+  c = TestConfig();
+  c.plane_noise_min_dof = 0.0;
+  EXPECT_NE(message(good, c).find("BaConfig.plane_noise_min_dof"), std::string::npos);
   EXPECT_EQ(message(good, TestConfig()), "no exception");
 }
 
@@ -631,7 +723,7 @@ TEST(BundleAdjustmentTest, ConfigVisitsEveryFieldOnce) {
   std::vector<std::string> sorted = collector.names;
   std::sort(sorted.begin(), sorted.end());
   EXPECT_EQ(std::adjacent_find(sorted.begin(), sorted.end()), sorted.end());
-  EXPECT_EQ(collector.names.size(), 15u);
+  EXPECT_EQ(collector.names.size(), 18u);
 }
 
 TEST(BundleAdjustmentTest, EmptyProblemReturnsItsInput) {
