@@ -5,12 +5,18 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 namespace strux::io {
+
+/// "WIDTHxHEIGHT", the image size as error messages print it.
+inline std::string SizeText(int64_t w, int64_t h) {
+  return std::to_string(w) + "x" + std::to_string(h);
+}
 
 /// Bad input: a file that is missing, unreadable, corrupt, of the wrong type or size.
 class InputError : public std::runtime_error {

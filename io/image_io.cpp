@@ -48,8 +48,6 @@ namespace fs = std::filesystem;
 /// Largest image file read into memory, bytes (no depth or colour frame comes near it).
 constexpr uintmax_t kMaxFileBytes = uintmax_t{1} << 30;
 
-std::string SizeText(int64_t w, int64_t h) { return std::to_string(w) + "x" + std::to_string(h); }
-
 /// "8-bit 3-channel" and the like, for type errors.
 std::string DescribeType(int bit_depth, int channels) {
   return std::to_string(bit_depth) + "-bit " + std::to_string(channels) + "-channel";

@@ -13,8 +13,6 @@
 namespace strux::io {
 namespace {
 
-std::string SizeText(int64_t w, int64_t h) { return std::to_string(w) + "x" + std::to_string(h); }
-
 // ---------------------------------------------------------------------------------------------
 // PGM/PPM
 

@@ -325,11 +325,18 @@ int GroupOf(int plane_id, bool points, std::vector<NoiseGroup>* groups,
   return it->second;
 }
 
+/// The plane terms. With plane_noise_from_residuals each is wrapped in a ScaledCost of its
+/// landmark's noise group (in `groups`); otherwise they are pushed as they are, so the default
+/// bundle adjustment pays nothing for the estimate.
 void AddPlaneResiduals(const BaProblem& p, const BaConfig& config, const Losses& losses, BaState* s,
                        std::vector<ResidualSpec>* specs, std::vector<NoiseGroup>* groups) {
   std::unordered_map<long long, int> index;
   const auto add = [&](ceres::CostFunction* cost, ceres::LossFunction* loss,
                        std::vector<double*> blocks, int plane_id, bool points) {
+    if (!config.plane_noise_from_residuals) {
+      Push(specs, cost, loss, std::move(blocks));
+      return;
+    }
     const int g = GroupOf(plane_id, points, groups, &index);
     (*groups)[static_cast<size_t>(g)].residuals += cost->num_residuals();
     Push(specs, new ScaledCost(std::unique_ptr<ceres::CostFunction>(cost)), loss, std::move(blocks),
@@ -876,7 +883,7 @@ BaResult SolveBundleAdjustment(const BaProblem& problem, const BaConfig& config)
   bool converged = false;
   // Plane noise estimation may need more passes than the outlier rejection alone (each pass is
   // one variance-component step); they stop as soon as neither changes.
-  const bool estimate_noise = config.plane_noise_from_residuals && !groups.empty();
+  const bool estimate_noise = !groups.empty();  // groups exist only with the estimate on
   const int passes = estimate_noise ? std::max(config.robust_passes, config.plane_noise_passes)
                                     : config.robust_passes;
   for (int pass = 0; pass < passes; ++pass) {
