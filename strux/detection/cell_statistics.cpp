@@ -34,14 +34,6 @@ int MinPlaneSamples(const SampleGrid& grid, const PinholeCamera& camera,
       3, static_cast<int>(std::lround(cfg.min_plane_area_deg2 / (sample_deg * sample_deg))));
 }
 
-PlaneStats ToStats(const CellSums& c) {
-  PlaneStats s;
-  s.count = c.n;
-  s.sum = Eigen::Vector3d(c.sx, c.sy, c.sz);
-  s.sum_outer << c.sxx, c.sxy, c.sxz, c.sxy, c.syy, c.syz, c.sxz, c.syz, c.szz;
-  return s;
-}
-
 void Region::Refit() {
   count_at_fit = stats.count;
   if (stats.count < 3.0) return;
@@ -62,10 +54,28 @@ void Region::Refit() {
   plane.d = -n.dot(m);
 }
 
+namespace {
+
+/// Lanes of the sample loops: the column arrays are padded to a multiple of this, so that
+/// whole-vector loads past the last column stay inside the buffers.
+constexpr int kLanes = 4;
+
+int PaddedCols(int cols) { return (cols + kLanes - 1) / kLanes * kLanes; }
+
+/// Depth of raw value `r` when it lies in [lo, hi], else 0. The bounds fold the invalid raw
+/// values into the range test (see SampleDepth), so the loops stay branch-free and vectorize.
+inline float ValidDepth(uint32_t r, float inv_scale, float lo, float hi) {
+  const float z = static_cast<float>(static_cast<int32_t>(r)) * inv_scale;
+  return (z >= lo) & (z <= hi) ? z : 0.0f;
+}
+
+}  // namespace
+
 void SampleDepth(const DepthImage& depth, const PinholeCamera& camera, const SampleGrid& grid,
                  const SensorConfig& sensor, bool euclidean_range, OrganizedScratch& s) {
   const int st = grid.stride_px, W = grid.width;
-  s.x_of_col.resize(grid.cols);
+  const int padded = PaddedCols(grid.cols);
+  s.x_of_col.assign(padded, 0.0f);
   s.y_of_row.resize(grid.rows);
   for (int i = 0; i < grid.cols; ++i) {
     s.x_of_col[i] = static_cast<float>((i * st - camera.cx) / camera.fx);
@@ -73,24 +83,28 @@ void SampleDepth(const DepthImage& depth, const PinholeCamera& camera, const Sam
   for (int j = 0; j < grid.rows; ++j) {
     s.y_of_row[j] = static_cast<float>((j * st - camera.cy) / camera.fy);
   }
-  s.z.resize(static_cast<size_t>(grid.cols) * grid.rows);
+  // kLanes spare samples after the last row: the cell sums load whole vectors.
+  s.z.resize(static_cast<size_t>(grid.cols) * grid.rows + kLanes);
+  std::fill(s.z.end() - kLanes, s.z.end(), 0.0f);
   const float inv_scale = static_cast<float>(1.0 / depth.depth_scale);
   const float zmin = static_cast<float>(sensor.min_depth_m);
   const float zmax = static_cast<float>(sensor.max_depth_m);
+  // Raw 0 and 65535 are invalid. z = r inv_scale is monotone in r, so r >= 1 is z >= inv_scale
+  // and r <= 65534 is z <= 65534 inv_scale: one range test on z covers both.
+  const float lo = std::max(zmin, inv_scale), hi = std::min(zmax, 65534.0f * inv_scale);
   const float rmin2 = zmin * zmin, rmax2 = zmax * zmax;
   const uint16_t* raw = depth.raw.data.data();
   for (int j = 0; j < grid.rows; ++j) {
     const uint16_t* row = raw + static_cast<size_t>(j * st) * W;
     float* zrow = s.z.data() + static_cast<size_t>(j) * grid.cols;
     const float yf = s.y_of_row[j];
-    // Branch-free so that the loop vectorizes; raw 0 and 65535 are invalid.
     if (euclidean_range) {
+      const float lo_raw = inv_scale, hi_raw = 65534.0f * inv_scale;
       for (int i = 0; i < grid.cols; ++i) {
-        const uint16_t r = row[i * st];
-        const float z = static_cast<float>(r) * inv_scale;
+        const float z = ValidDepth(row[i * st], inv_scale, lo_raw, hi_raw);
         const float xf = s.x_of_col[i];
         const float r2 = z * z * (1.0f + xf * xf + yf * yf);
-        zrow[i] = (r != 0 && r != 65535 && r2 >= rmin2 && r2 <= rmax2) ? z : 0.0f;
+        zrow[i] = (r2 >= rmin2) & (r2 <= rmax2) ? z : 0.0f;
       }
     } else if (st == 2) {
       // Stride 2 (the default at VGA): each sample is the low half of a 32-bit pair of pixels
@@ -100,56 +114,69 @@ void SampleDepth(const DepthImage& depth, const PinholeCamera& camera, const Sam
       for (int i = 0; i < pairs; ++i) {
         uint32_t two;
         std::memcpy(&two, row + 2 * i, sizeof two);
-        const uint32_t r = two & 0xffffu;
-        const float z = static_cast<float>(r) * inv_scale;
-        zrow[i] = (r != 0 && r != 65535 && z >= zmin && z <= zmax) ? z : 0.0f;
+        zrow[i] = ValidDepth(two & 0xffffu, inv_scale, lo, hi);
       }
-      for (int i = pairs; i < grid.cols; ++i) {
-        const uint16_t r = row[2 * i];
-        const float z = static_cast<float>(r) * inv_scale;
-        zrow[i] = (r != 0 && r != 65535 && z >= zmin && z <= zmax) ? z : 0.0f;
-      }
+      for (int i = pairs; i < grid.cols; ++i) zrow[i] = ValidDepth(row[2 * i], inv_scale, lo, hi);
     } else {
-      for (int i = 0; i < grid.cols; ++i) {
-        const uint16_t r = row[i * st];
-        const float z = static_cast<float>(r) * inv_scale;
-        zrow[i] = (r != 0 && r != 65535 && z >= zmin && z <= zmax) ? z : 0.0f;
-      }
+      for (int i = 0; i < grid.cols; ++i) zrow[i] = ValidDepth(row[i * st], inv_scale, lo, hi);
     }
   }
 }
 
 namespace {
 
-/// Column sums of one row of cells: the ten sums of CellSums per sample column.
-struct ColumnSums {
-  float* t[10];
-};
+using Lanes = Eigen::Array<float, kLanes, 1>;
 
-/// Adds one sample row (depths z, ray factors xf, row factor yf) to the column sums t[0..9]. The
-/// restrict-qualified parameters let the compiler vectorize the loop without alias checks.
-template <bool kFirst>
-void AddRowToColumns(const float* __restrict z, const float* __restrict xf, float yf, int cols,
-                     float* __restrict n, float* __restrict sx, float* __restrict sy,
-                     float* __restrict sz, float* __restrict sxx, float* __restrict sxy,
-                     float* __restrict sxz, float* __restrict syy, float* __restrict syz,
-                     float* __restrict szz) {
-  const float yy = yf * yf;
-  // Within one row y = yf z, so every y term is a multiple of a z term.
-  for (int i = 0; i < cols; ++i) {
-    const float zi = z[i];
-    const float x = xf[i] * zi;
-    const float xz = x * zi, zz = zi * zi;
-    // The first row of a cell row stores, the others add (no separate clearing pass).
-    const float terms[10] = {
-        zi > 0.0f ? 1.0f : 0.0f, x, yf * zi, zi, x * x, yf * xz, xz, yy * zz, yf * zz, zz};
-    float* __restrict out[10] = {n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz};
-    for (int t = 0; t < 10; ++t) {
-      if constexpr (kFirst) {
-        out[t][i] = terms[t];
-      } else {
-        out[t][i] += terms[t];
-      }
+/// Column sums of rows [j0, j1) for the kLanes sample columns from i: the ten sums of CellSums,
+/// stored to t[k][i..]. The accumulators stay in registers over the cell's rows.
+void SumColumns(const OrganizedScratch& s, int cols, int j0, int j1, int i, float* const t[10]) {
+  const Lanes xf = Eigen::Map<const Lanes>(s.x_of_col.data() + i);
+  Lanes acc[10];
+  for (Lanes& a : acc) a.setZero();
+  for (int j = j0; j < j1; ++j) {
+    const Lanes z = Eigen::Map<const Lanes>(s.z.data() + static_cast<size_t>(j) * cols + i);
+    const float yf = s.y_of_row[j];
+    // Within one row y = yf z, so every y term is a multiple of a z term.
+    const Lanes x = xf * z, xz = x * z, zz = z * z;
+    // 1 for a valid sample, 0 for none, without a per-lane select (which Eigen does not
+    // vectorize): a depth is 0 or far above 1 / FLT_MAX.
+    acc[0] += (z * std::numeric_limits<float>::max()).min(1.0f);
+    acc[1] += x;
+    acc[2] += yf * z;
+    acc[3] += z;
+    acc[4] += x * x;
+    acc[5] += yf * xz;
+    acc[6] += xz;
+    acc[7] += (yf * yf) * zz;
+    acc[8] += yf * zz;
+    acc[9] += zz;
+  }
+  for (int k = 0; k < 10; ++k) Eigen::Map<Lanes>(t[k] + i) = acc[k];
+}
+
+/// The fields of CellSums in the order of the column sums.
+constexpr float CellSums::*kSumField[10] = {
+    &CellSums::n,   &CellSums::sx,  &CellSums::sy,  &CellSums::sz,  &CellSums::sxx,
+    &CellSums::sxy, &CellSums::sxz, &CellSums::syy, &CellSums::syz, &CellSums::szz};
+
+/// The cells' sums of one cell row from its column sums t[k] (field kSumField[k]). kCs > 0 is
+/// the cell edge known at compile time (an unrolled inner loop); 0 reads it from the grid.
+template <int kCs>
+void SumCells(const SampleGrid& grid, const float* const t[10], CellSums* cell_row) {
+  const int cs = kCs > 0 ? kCs : grid.cell_samples;
+  // The last cell of the row may be narrower than the others.
+  const int full = grid.cols / cs;
+  for (int k = 0; k < 10; ++k) {
+    const float* tk = t[k];
+    for (int gx = 0; gx < full; ++gx) {
+      float acc = 0.0f;
+      for (int i = 0; i < cs; ++i) acc += tk[gx * cs + i];
+      cell_row[gx].*kSumField[k] = acc;
+    }
+    for (int gx = full; gx < grid.cells_x; ++gx) {
+      float acc = 0.0f;
+      for (int i = gx * cs; i < grid.cols; ++i) acc += tk[i];
+      cell_row[gx].*kSumField[k] = acc;
     }
   }
 }
@@ -157,33 +184,78 @@ void AddRowToColumns(const float* __restrict z, const float* __restrict xf, floa
 }  // namespace
 
 void AccumulateCellSums(const SampleGrid& grid, OrganizedScratch& s) {
-  s.sums.assign(grid.num_cells(), CellSums{0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
-  const int cs = grid.cell_samples, cols = grid.cols;
-  // Per row of cells: the rows' terms are summed down each sample column (whole-row loops the
-  // compiler vectorizes), then the columns are summed across each cell. Float is ample for the
-  // points of one cell.
-  s.row_terms.resize(10 * static_cast<size_t>(cols));
-  ColumnSums a;
-  for (int k = 0; k < 10; ++k) a.t[k] = s.row_terms.data() + static_cast<size_t>(k) * cols;
+  s.sums.resize(grid.num_cells());
+  const int cs = grid.cell_samples, cols = grid.cols, padded = PaddedCols(cols);
+  // Per row of cells: the rows' terms are summed down each sample column (kLanes columns at a
+  // time), then the columns are summed across each cell. Float is ample for the points of one
+  // cell.
+  s.row_terms.resize(10 * static_cast<size_t>(padded));
+  float* t[10];
+  for (int k = 0; k < 10; ++k) t[k] = s.row_terms.data() + static_cast<size_t>(k) * padded;
   for (int gy = 0; gy < grid.cells_y; ++gy) {
     const int j0 = gy * cs, j1 = std::min(grid.rows, (gy + 1) * cs);
-    for (int j = j0; j < j1; ++j) {
-      auto add = j == j0 ? AddRowToColumns<true> : AddRowToColumns<false>;
-      add(s.z.data() + static_cast<size_t>(j) * cols, s.x_of_col.data(), s.y_of_row[j], cols,
-          a.t[0], a.t[1], a.t[2], a.t[3], a.t[4], a.t[5], a.t[6], a.t[7], a.t[8], a.t[9]);
-    }
+    for (int i = 0; i < padded; i += kLanes) SumColumns(s, cols, j0, j1, i, t);
     CellSums* cell_row = s.sums.data() + static_cast<size_t>(gy) * grid.cells_x;
-    for (int gx = 0; gx < grid.cells_x; ++gx) {
-      const int i0 = gx * cs, i1 = std::min(cols, i0 + cs);
-      float acc[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-      for (int k = 0; k < 10; ++k) {
-        for (int i = i0; i < i1; ++i) acc[k] += a.t[k][i];
-      }
-      cell_row[gx] =
-          CellSums{acc[0], acc[1], acc[2], acc[3], acc[4], acc[5], acc[6], acc[7], acc[8], acc[9]};
+    switch (cs) {  // the default cell edges unrolled
+      case 4:
+        SumCells<4>(grid, t, cell_row);
+        break;
+      case 5:
+        SumCells<5>(grid, t, cell_row);
+        break;
+      case 6:
+        SumCells<6>(grid, t, cell_row);
+        break;
+      default:
+        SumCells<0>(grid, t, cell_row);
     }
   }
 }
+
+namespace {
+
+/// The smallest root of p(l) = det(C - l I) = -l^3 + tr l^2 - m2 l + det (tr, m2 > 0), or a
+/// lower bound of it above max_l0. p is convex and decreasing on [0, l0] (l0 <= trace / 3), so
+/// Newton from 0 approaches the smallest root from below without overshoot; its first step
+/// from 0 is det / m2, where it starts.
+double SmallestRoot(double tr, double m2, double det, double max_l0) {
+  double l = std::max(0.0, det / m2);
+  for (int it = 0; it < 12; ++it) {
+    const double p = ((-l + tr) * l - m2) * l + det;
+    const double dp = (-3.0 * l + 2.0 * tr) * l - m2;
+    if (!(dp < 0.0)) break;
+    const double step = p / dp;
+    l -= step;
+    // Newton's error after a step s is about s^2 p'' / (2 |p'|): stop once that is below
+    // 1e-7 l, about the float precision of the returned eigenvalue. Testing the predicted
+    // error rather than the step saves the last, confirming iteration of most cells, and the
+    // divisions of this loop are the solver's critical path.
+    const double tol = 1e-7 * l + 1e-12 * tr;
+    const double ddp = 2.0 * tr - 6.0 * l;
+    if (l > max_l0 || step * step * ddp <= -2.0 * tol * dp || std::abs(step) <= tol) break;
+  }
+  return std::max(0.0, l);
+}
+
+/// The unit null vector of A = C - l0 I (rank 2): the largest cross product of two of its rows.
+/// False when every cross product is negligible against trace^4 (ill-conditioned).
+bool NullVector(const Eigen::Matrix3d& a, double tr, Eigen::Vector3f* v) {
+  const Eigen::Vector3d c01 = a.row(0).cross(a.row(1)).transpose();
+  const Eigen::Vector3d c02 = a.row(0).cross(a.row(2)).transpose();
+  const Eigen::Vector3d c12 = a.row(1).cross(a.row(2)).transpose();
+  const double n01 = c01.squaredNorm(), n02 = c02.squaredNorm(), n12 = c12.squaredNorm();
+  const double nmax = std::max(n01, std::max(n02, n12));
+  if (!(nmax > 1e-24 * tr * tr * tr * tr)) return false;
+  // The choice as 0/1 weights rather than a branch: it follows the cells' orientation, which
+  // the branch predictor cannot.
+  const bool b01 = n01 == nmax, b02 = !b01 && n02 == nmax;
+  const double w01 = b01, w02 = b02, w12 = !b01 && !b02;
+  const Eigen::Vector3d e = w01 * c01 + w02 * c02 + w12 * c12;
+  *v = (e / std::sqrt(nmax)).cast<float>();
+  return true;
+}
+
+}  // namespace
 
 bool SmallestEigen(const Eigen::Matrix3f& cf, float* l0_out, float* l1_out, Eigen::Vector3f* v,
                    double max_l0, bool* above_limit) {
@@ -193,38 +265,20 @@ bool SmallestEigen(const Eigen::Matrix3f& cf, float* l0_out, float* l1_out, Eige
                     c(1, 1) * c(2, 2) - c(1, 2) * c(1, 2);
   const double det = c.determinant();
   if (above_limit) *above_limit = false;
-  // det / m2 (the first Newton step below) is a lower bound of the smallest eigenvalue: above
+  // det / m2 (the first Newton step) is a lower bound of the smallest eigenvalue: above
   // max_l0 nothing else is needed.
   if (m2 > 0.0 && det > max_l0 * m2) {
     if (above_limit) *above_limit = true;
     return false;
   }
-  if (!(tr > 0.0)) return false;
-  // p(l) = det(C - l I) is convex and decreasing on [0, l0] (l0 <= trace / 3), so Newton from 0
-  // approaches the smallest root from below without overshoot. Its first step from 0 is
-  // det / m2, where it starts. A relative step of 1e-5 is far below the float precision of the
-  // cell sums.
-  if (!(m2 > 0.0)) return false;
-  double l = std::max(0.0, det / m2);
-  for (int it = 0; it < 12; ++it) {
-    const double p = ((-l + tr) * l - m2) * l + det;
-    const double dp = (-3.0 * l + 2.0 * tr) * l - m2;
-    if (!(dp < 0.0)) break;
-    const double step = p / dp;
-    l -= step;
-    if (std::abs(step) <= 1e-5 * l + 1e-12 * tr) break;
+  if (!(tr > 0.0) || !(m2 > 0.0)) return false;
+  const double l = SmallestRoot(tr, m2, det, max_l0);
+  // Every iterate is a lower bound too: past max_l0 the eigenvector is not needed.
+  if (l > max_l0) {
+    if (above_limit) *above_limit = true;
+    return false;
   }
-  l = std::max(0.0, l);
-  // The eigenvector is the largest cross product of two rows of C - l I.
-  const Eigen::Matrix3d a = c - l * Eigen::Matrix3d::Identity();
-  const Eigen::Vector3d c01 = a.row(0).cross(a.row(1)).transpose();
-  const Eigen::Vector3d c02 = a.row(0).cross(a.row(2)).transpose();
-  const Eigen::Vector3d c12 = a.row(1).cross(a.row(2)).transpose();
-  const double n01 = c01.squaredNorm(), n02 = c02.squaredNorm(), n12 = c12.squaredNorm();
-  const double nmax = std::max(n01, std::max(n02, n12));
-  if (!(nmax > 1e-24 * tr * tr * tr * tr)) return false;
-  const Eigen::Vector3d e = n01 == nmax ? c01 : (n02 == nmax ? c02 : c12);
-  *v = (e / std::sqrt(nmax)).cast<float>();
+  if (!NullVector(c - l * Eigen::Matrix3d::Identity(), tr, v)) return false;
   // The other two roots from the trace and the sum of principal minors.
   const double s12 = tr - l, p12 = m2 - l * s12;
   const double disc = std::max(0.0, s12 * s12 - 4.0 * p12);

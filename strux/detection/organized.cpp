@@ -13,11 +13,35 @@
 
 namespace strux::detection::internal {
 
+namespace {
+
+/// What GatherInliers does with the samples of one cell.
+enum CellOutput : int32_t { kNoOutput = -1, kPerSample = -2 };
+
+/// Per cell: the output plane of its region (>= 0; every valid sample goes there), kPerSample
+/// for a refined cell (each sample's own region) or kNoOutput; and whether every sample of the
+/// cell is valid (so a row of it is one arithmetic run of pixel indices).
+void ClassifyCells(const SampleGrid& grid, const OrganizedScratch& s,
+                   const std::vector<int>& out_of_region, std::vector<int32_t>* output,
+                   std::vector<uint8_t>* full) {
+  output->resize(grid.num_cells());
+  full->resize(grid.num_cells());
+  for (int c = 0; c < grid.num_cells(); ++c) {
+    const int l = s.label[c];
+    (*output)[c] = l >= 0 ? out_of_region[l] : (s.refined[c] ? kPerSample : kNoOutput);
+    const int area = (grid.CellCol1(c) - grid.CellCol0(c)) * (grid.CellRow1(c) - grid.CellRow0(c));
+    (*full)[c] = s.sums[c].n == static_cast<float>(area);
+  }
+}
+
+}  // namespace
+
 std::vector<std::vector<int32_t>> GatherInliers(const SampleGrid& grid, int min_samples,
                                                 const OrganizedScratch& s,
                                                 std::vector<int>* out_of_region) {
   out_of_region->assign(s.regions.size(), -1);
   std::vector<std::vector<int32_t>> pixels;
+  pixels.reserve(s.regions.size());
   for (size_t r = 0; r < s.regions.size(); ++r) {
     if (!s.regions[r].alive || s.regions[r].stats.count < min_samples) continue;
     (*out_of_region)[r] = static_cast<int>(pixels.size());
@@ -26,6 +50,9 @@ std::vector<std::vector<int32_t>> GatherInliers(const SampleGrid& grid, int min_
     pixels.emplace_back(static_cast<size_t>(s.regions[r].stats.count) + 1);
   }
   if (pixels.empty()) return pixels;
+  std::vector<int32_t> output;
+  std::vector<uint8_t> full;
+  ClassifyCells(grid, s, *out_of_region, &output, &full);
   std::vector<int32_t*> out(pixels.size());
   for (size_t o = 0; o < pixels.size(); ++o) out[o] = pixels[o].data();
   const int cs = grid.cell_samples, st = grid.stride_px;
@@ -34,24 +61,29 @@ std::vector<std::vector<int32_t>> GatherInliers(const SampleGrid& grid, int min_
     const float* zrow = s.z.data() + static_cast<size_t>(j) * grid.cols;
     const int32_t* lrow = s.pixel_region.data() + static_cast<size_t>(j) * grid.cols;
     const int32_t base = static_cast<int32_t>(j * st) * grid.width;
-    const int gy = j / cs;
+    const int c0 = (j / cs) * grid.cells_x;
     for (int gx = 0; gx < grid.cells_x; ++gx) {
-      const int c = gy * grid.cells_x + gx;
-      const int i0 = gx * cs, i1 = std::min(grid.cols, i0 + cs);
-      if (s.label[c] >= 0) {
-        const int o = (*out_of_region)[s.label[c]];
-        if (o < 0) continue;
+      const int c = c0 + gx, o = output[c];
+      const int i0 = gx * cs;
+      if (o >= 0 && full[c]) {
+        // A run of full cells of one plane: every sample is an inlier.
+        while (gx + 1 < grid.cells_x && output[c0 + gx + 1] == o && full[c0 + gx + 1]) ++gx;
+        const int n = std::min(grid.cols, (gx + 1) * cs) - i0;
         int32_t* dst = out[o];
-        for (int i = i0; i < i1; ++i) {
+        for (int t = 0; t < n; ++t) dst[t] = base + (i0 + t) * st;
+        out[o] = dst + n;
+      } else if (o >= 0) {
+        int32_t* dst = out[o];
+        for (int i = i0; i < std::min(grid.cols, i0 + cs); ++i) {
           *dst = base + i * st;
           dst += zrow[i] > 0.0f ? 1 : 0;
         }
         out[o] = dst;
-      } else if (s.refined[c]) {
-        for (int i = i0; i < i1; ++i) {
+      } else if (o == kPerSample) {
+        for (int i = i0; i < std::min(grid.cols, i0 + cs); ++i) {
           if (lrow[i] < 0) continue;
-          const int o = (*out_of_region)[lrow[i]];
-          if (o >= 0) *out[o]++ = base + i * st;
+          const int r = (*out_of_region)[lrow[i]];
+          if (r >= 0) *out[r]++ = base + i * st;
         }
       }
     }
@@ -60,28 +92,55 @@ std::vector<std::vector<int32_t>> GatherInliers(const SampleGrid& grid, int min_
   return pixels;
 }
 
+namespace {
+
+/// Sums of w (cov + (m - origin)(m - origin)^T) over cells, six distinct entries, added to a
+/// CentredPlaneStats at once: the same sums as AddMoments per cell (same operations in the
+/// same order), without a 3x3 matrix per cell.
+struct CellMoments {
+  double w = 0.0, s[3] = {0, 0, 0}, o[6] = {0, 0, 0, 0, 0, 0};
+  void Add(double wc, const float* mean, const float* cov, const Eigen::Vector3d& origin) {
+    const double m[3] = {mean[0] - origin.x(), mean[1] - origin.y(), mean[2] - origin.z()};
+    w += wc;
+    for (int a = 0; a < 3; ++a) s[a] += wc * m[a];
+    static constexpr int kRow[6] = {0, 0, 0, 1, 1, 2}, kCol[6] = {0, 1, 2, 1, 2, 2};
+    for (int e = 0; e < 6; ++e) o[e] += wc * (cov[e] + m[kRow[e]] * m[kCol[e]]);
+  }
+  void AddTo(CentredPlaneStats& sums) const {
+    sums.stats.count += w;
+    sums.stats.sum += Eigen::Vector3d(s[0], s[1], s[2]);
+    Eigen::Matrix3d outer;
+    outer << o[0], o[1], o[2], o[1], o[3], o[4], o[2], o[4], o[5];
+    sums.stats.sum_outer += outer;
+  }
+};
+
+}  // namespace
+
 Plane RefitRegion(const SampleGrid& grid, const OrganizedConfig& cfg, const DepthNoiseModel& noise,
                   int r, const OrganizedScratch& s) {
   const Region& R = s.regions[r];
   const auto start = R.stats.Fit();
   if (!start) return Plane{};
   const RefitOptions options{cfg.refit_irls_passes, cfg.refit_sigma_factor};
+  // Sample k = j cols + i: the row from a double product, exact for any image size (the
+  // quotient is at least 0.5 / cols from an integer), instead of an integer division.
+  const double inv_cols = 1.0 / grid.cols;
   auto add_points = [&](const RefitPass& pass, CentredPlaneStats& sums) {
     const WorkPlane P{pass.plane.normal.cast<float>(), static_cast<float>(pass.plane.d)};
     // Cells of a planar region (sigma(z) barely varies inside one) enter through their mean and
     // covariance with the weight at their mean depth; the cut applies to their RMS distance.
+    CellMoments cells;
     for (const int32_t c : R.cells) {
       const double sigma = s.cell_sigma[c];
       if (!pass.Keeps(CellMeanSquaredDistance(s, c, P), sigma)) continue;
-      const float* m = &s.cell_mean[3 * static_cast<size_t>(c)];
-      const float* cv = &s.cell_cov[6 * static_cast<size_t>(c)];
-      Eigen::Matrix3d cov;
-      cov << cv[0], cv[1], cv[2], cv[1], cv[3], cv[4], cv[2], cv[4], cv[5];
-      sums.AddMoments(s.sums[c].n / (sigma * sigma), Eigen::Vector3d(m[0], m[1], m[2]), cov);
+      cells.Add(s.sums[c].n / (sigma * sigma), &s.cell_mean[3 * static_cast<size_t>(c)],
+                &s.cell_cov[6 * static_cast<size_t>(c)], sums.origin);
     }
+    cells.AddTo(sums);
     // Samples assigned one by one (boundary refinement and completion).
     for (const int32_t k : R.samples) {
-      const int i = k % grid.cols, j = k / grid.cols;
+      const int j = static_cast<int>((k + 0.5) * inv_cols), i = k - j * grid.cols;
       const double z = s.z[k];
       const Eigen::Vector3d p(s.x_of_col[i] * z, s.y_of_row[j] * z, z);
       const double w = pass.Weight(p);

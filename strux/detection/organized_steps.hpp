@@ -13,6 +13,8 @@
 /// Not installed; not included outside strux/detection/*.cpp and its tests.
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -55,8 +57,14 @@ struct CellSums {
   float n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz;
 };
 
-/// The cell's sums as PlaneStats (double).
-PlaneStats ToStats(const CellSums& c);
+/// The cell's sums as PlaneStats (double). Inline: growth merges one per joining cell.
+inline PlaneStats ToStats(const CellSums& c) {
+  PlaneStats s;
+  s.count = c.n;
+  s.sum = Eigen::Vector3d(c.sx, c.sy, c.sz);
+  s.sum_outer << c.sxx, c.sxy, c.sxz, c.sxy, c.syy, c.syz, c.sxz, c.syz, c.szz;
+  return s;
+}
 
 /// A plane in the working form of region growing (float, camera frame, normal to the camera).
 struct WorkPlane {
@@ -116,7 +124,8 @@ void AccumulateCellSums(const SampleGrid& grid, OrganizedScratch& s);
 /// Smallest and second eigenvalue of a symmetric PSD 3x3 matrix and the unit eigenvector of the
 /// smallest, without trigonometry (Newton on the characteristic polynomial from 0, which
 /// converges monotonically to the smallest root). False when ill-conditioned, and false with
-/// *above_limit set (without solving) when the smallest eigenvalue certainly exceeds max_l0.
+/// *above_limit set (without the eigenvector) when the smallest eigenvalue certainly exceeds
+/// max_l0.
 bool SmallestEigen(const Eigen::Matrix3f& cov, float* l0, float* l1, Eigen::Vector3f* v,
                    double max_l0 = std::numeric_limits<double>::infinity(),
                    bool* above_limit = nullptr);
@@ -137,8 +146,17 @@ void FitCells(const SampleGrid& grid, const OrganizedConfig& cfg, const DepthNoi
 void OrderSeeds(const SampleGrid& grid, const OrganizedConfig& cfg, const DepthNoiseModel& noise,
                 OrganizedScratch& s);
 
-/// Mean squared distance of cell c's points to `plane` (from its covariance, O(1)).
-float CellMeanSquaredDistance(const OrganizedScratch& s, int c, const WorkPlane& plane);
+/// Mean squared distance of cell c's points to `plane` (from its covariance, O(1)). Inline:
+/// growth and the refit call it for every candidate cell.
+inline float CellMeanSquaredDistance(const OrganizedScratch& s, int c, const WorkPlane& p) {
+  const float* cv = &s.cell_cov[6 * static_cast<size_t>(c)];
+  const float* m = &s.cell_mean[3 * static_cast<size_t>(c)];
+  const Eigen::Vector3f& n = p.n;
+  const float var = n.x() * n.x() * cv[0] + n.y() * n.y() * cv[3] + n.z() * n.z() * cv[5] +
+                    2.0f * (n.x() * n.y() * cv[1] + n.x() * n.z() * cv[2] + n.y() * n.z() * cv[4]);
+  const float off = n.x() * m[0] + n.y() * m[1] + n.z() * m[2] + p.d;
+  return var + off * off;
+}
 
 /// Grows region `rid` from the cells in s.queue over the 4-neighbour cell graph: a free planar
 /// neighbour joins when its normal (from `normals`) is within acos(cos_min) of the region's
@@ -151,12 +169,22 @@ void GrowRegion(const SampleGrid& grid, const OrganizedConfig& cfg, int rid,
 /// cells release their cells. Fills s.regions and s.label.
 void GrowRegions(const SampleGrid& grid, const OrganizedConfig& cfg, OrganizedScratch& s);
 
-/// True when regions a and b lie on one plane: normals within acos(cos_max_angle) (from
-/// region_merge_angle_deg), each
-/// centroid within region_merge_offset_m + region_merge_sigma_factor sigma(z) of the other's
-/// plane (z: that centroid's depth).
-bool SamePlane(const OrganizedConfig& cfg, const DepthNoiseModel& noise, float cos_max_angle,
-               const Region& a, const Region& b);
+/// True when regions A and B lie on one plane: normals within acos(cos_rmerge) (from
+/// region_merge_angle_deg), each centroid within region_merge_offset_m +
+/// region_merge_sigma_factor sigma(z) of the other's plane (z: that centroid's depth). Inline:
+/// merging tests most pairs of regions, and most fail on the normals.
+inline bool SamePlane(const OrganizedConfig& cfg, const DepthNoiseModel& noise, float cos_rmerge,
+                      const Region& A, const Region& B) {
+  if (A.plane.n.dot(B.plane.n) < cos_rmerge) return false;
+  const Eigen::Vector3f ca = (A.stats.sum / A.stats.count).cast<float>();
+  const Eigen::Vector3f cb = (B.stats.sum / B.stats.count).cast<float>();
+  // The tolerance grows with the depth noise where it is tested: far pieces of one wall
+  // disagree by several sigma(z) (and real depth is distorted by centimetres at range).
+  const float off = static_cast<float>(cfg.region_merge_offset_m);
+  const float k = static_cast<float>(cfg.region_merge_sigma_factor);
+  return std::abs(B.plane.Distance(ca)) < off + k * noise.Sigma(ca.z()) &&
+         std::abs(A.plane.Distance(cb)) < off + k * noise.Sigma(cb.z());
+}
 
 /// cos(angle_deg) as float.
 float CosDeg(double angle_deg);

@@ -24,8 +24,12 @@ struct Candidates {
 /// joins that region's stats and sample list. `reset` clears the cell's sample labels first.
 /// The cell's samples are summed per candidate in float (as the cells are) and merged into the
 /// regions' double PlaneStats once per cell.
-void AssignCellSamples(const SampleGrid& grid, const DepthNoiseModel& noise, float k, int c,
+void AssignCellSamples(const SampleGrid& grid, const DepthNoiseModel& noise_model, float k, int c,
                        const Candidates& cand, bool reset, OrganizedScratch& s) {
+  // A local copy: the stores below cannot alias it, so sigma(z)'s coefficients stay in
+  // registers instead of being reloaded and converted for every sample.
+  const DepthNoiseModel noise = noise_model;
+  const float* x_of_col = s.x_of_col.data();
   CellSums acc[32];
   for (int t = 0; t < cand.n; ++t) acc[t] = CellSums{0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
   const int i0 = grid.CellCol0(c), i1 = grid.CellCol1(c);
@@ -37,7 +41,7 @@ void AssignCellSamples(const SampleGrid& grid, const DepthNoiseModel& noise, flo
       if (reset) lrow[i] = -1;
       const float z = zrow[i];
       if (z <= 0.0f || lrow[i] >= 0) continue;
-      const float x = s.x_of_col[i] * z, y = yf * z;
+      const float x = x_of_col[i] * z, y = yf * z;
       float best_d = k * noise.Sigma(z);
       int best = -1;
       for (int t = 0; t < cand.n; ++t) {

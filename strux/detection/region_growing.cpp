@@ -9,16 +9,6 @@
 
 namespace strux::detection::internal {
 
-float CellMeanSquaredDistance(const OrganizedScratch& s, int c, const WorkPlane& p) {
-  const float* cv = &s.cell_cov[6 * static_cast<size_t>(c)];
-  const float* m = &s.cell_mean[3 * static_cast<size_t>(c)];
-  const Eigen::Vector3f& n = p.n;
-  const float var = n.x() * n.x() * cv[0] + n.y() * n.y() * cv[3] + n.z() * n.z() * cv[5] +
-                    2.0f * (n.x() * n.y() * cv[1] + n.x() * n.z() * cv[2] + n.y() * n.z() * cv[4]);
-  const float off = n.x() * m[0] + n.y() * m[1] + n.z() * m[2] + p.d;
-  return var + off * off;
-}
-
 void GrowRegion(const SampleGrid& grid, const OrganizedConfig& cfg, int rid,
                 const std::vector<float>& normals, float cos_min, bool refit_while_growing,
                 OrganizedScratch& s) {
@@ -110,19 +100,6 @@ void GrowRegions(const SampleGrid& grid, const OrganizedConfig& cfg, OrganizedSc
 }
 
 float CosDeg(double angle_deg) { return static_cast<float>(std::cos(angle_deg * M_PI / 180.0)); }
-
-bool SamePlane(const OrganizedConfig& cfg, const DepthNoiseModel& noise, float cos_rmerge,
-               const Region& A, const Region& B) {
-  if (A.plane.n.dot(B.plane.n) < cos_rmerge) return false;
-  const Eigen::Vector3f ca = (A.stats.sum / A.stats.count).cast<float>();
-  const Eigen::Vector3f cb = (B.stats.sum / B.stats.count).cast<float>();
-  // The tolerance grows with the depth noise where it is tested: far pieces of one wall
-  // disagree by several sigma(z) (and real depth is distorted by centimetres at range).
-  const float off = static_cast<float>(cfg.region_merge_offset_m);
-  const float k = static_cast<float>(cfg.region_merge_sigma_factor);
-  return std::abs(B.plane.Distance(ca)) < off + k * noise.Sigma(ca.z()) &&
-         std::abs(A.plane.Distance(cb)) < off + k * noise.Sigma(cb.z());
-}
 
 namespace {
 
@@ -223,19 +200,23 @@ void UniteOccluded(const SampleGrid& grid, const PinholeCamera& camera, const Or
                    const DepthNoiseModel& noise, OrganizedScratch& s) {
   std::vector<Region>& regions = s.regions;
   const float cos_rmerge = CosDeg(cfg.region_merge_angle_deg);
+  // Only the regions alive after UniteTouching take part (all pairs of them).
+  std::vector<int> alive;
   std::vector<int> centre_cell(regions.size(), -1);
   for (size_t r = 0; r < regions.size(); ++r) {
     if (!regions[r].alive) continue;
+    alive.push_back(static_cast<int>(r));
     const Eigen::Vector3d c = regions[r].stats.sum / regions[r].stats.count;
     const Eigen::Vector2d uv = camera.Project(c);
     const int i = std::clamp(static_cast<int>(uv.x() / grid.stride_px), 0, grid.cols - 1);
     const int j = std::clamp(static_cast<int>(uv.y() / grid.stride_px), 0, grid.rows - 1);
     centre_cell[r] = (j / grid.cell_samples) * grid.cells_x + i / grid.cell_samples;
   }
-  for (int a = 0; a < static_cast<int>(regions.size()); ++a) {
-    if (!regions[a].alive) continue;
-    for (int b = a + 1; b < static_cast<int>(regions.size()); ++b) {
-      if (!regions[b].alive || FindRoot(regions, a) == FindRoot(regions, b)) continue;
+  for (size_t ai = 0; ai < alive.size(); ++ai) {
+    const int a = alive[ai];
+    for (size_t bi = ai + 1; bi < alive.size(); ++bi) {
+      const int b = alive[bi];
+      if (FindRoot(regions, a) == FindRoot(regions, b)) continue;
       if (!SamePlane(cfg, noise, cos_rmerge, regions[a], regions[b])) continue;
       if (!PathUnoccluded(grid, cfg, noise, centre_cell, a, b, s) ||
           !PathUnoccluded(grid, cfg, noise, centre_cell, b, a, s)) {

@@ -38,7 +38,10 @@ const std::optional<std::vector<strux::RgbdFrame>>& Frames() {
   return frames;
 }
 
-void RunReal(benchmark::State& state, Method method, int stride) {
+/// `cold`: as in strux-bench, where other methods run between two frames of one method, the
+/// caches are flushed between frames (untimed) and the previous result is freed inside the
+/// timed call.
+void RunReal(benchmark::State& state, Method method, int stride, bool cold = false) {
   const auto& frames = Frames();
   if (!frames) {
     state.SkipWithError("redkitchen data absent");
@@ -51,13 +54,18 @@ void RunReal(benchmark::State& state, Method method, int stride) {
   PlaneDetector detector(cfg);
   size_t i = 0, planes = 0;
   std::vector<double> cpu_ms;
+  std::vector<char> flush(cold ? 64 << 20 : 0);
+  strux::detection::PlaneDetectionResult res;
   for (auto _ : state) {
     const auto& f = (*frames)[i++ % frames->size()];
+    for (size_t b = 0; b < flush.size(); b += 64) flush[b] = static_cast<char>(b + i);
+    benchmark::ClobberMemory();
     const double t0 = ThreadCpuMs();
-    auto res = detector.Detect(f.depth, f.camera);
+    res = detector.Detect(f.depth, f.camera);
     cpu_ms.push_back(ThreadCpuMs() - t0);
     planes += res.planes.size();
     benchmark::DoNotOptimize(res);
+    if (!cold) res = {};
   }
   state.counters["planes/frame"] =
       benchmark::Counter(static_cast<double>(planes) / static_cast<double>(state.iterations()));
@@ -82,12 +90,20 @@ void RunAnalytic(benchmark::State& state, Method method) {
 }
 
 void BM_OrganizedRedkitchen(benchmark::State& s) { RunReal(s, Method::kOrganized, 2); }
+void BM_OrganizedRedkitchenCold(benchmark::State& s) {
+  RunReal(s, Method::kOrganized, 2, /*cold=*/true);
+}
 void BM_RansacRedkitchen(benchmark::State& s) { RunReal(s, Method::kRansac, 2); }
 void BM_RansacRedkitchenStride4(benchmark::State& s) { RunReal(s, Method::kRansac, 4); }
 void BM_OrganizedAnalytic(benchmark::State& s) { RunAnalytic(s, Method::kOrganized); }
 void BM_RansacAnalytic(benchmark::State& s) { RunAnalytic(s, Method::kRansac); }
 
 BENCHMARK(BM_OrganizedRedkitchen)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+// Exactly one pass over the 50 frames, for instruction counts that repeat between runs:
+//   valgrind --tool=callgrind --toggle-collect='*PlaneDetector::Detect*'
+//     build/bin/detection_microbench --benchmark_filter=OrganizedRedkitchen/iterations
+BENCHMARK(BM_OrganizedRedkitchen)->Unit(benchmark::kMillisecond)->Iterations(50);
+BENCHMARK(BM_OrganizedRedkitchenCold)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_RansacRedkitchen)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_RansacRedkitchenStride4)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_OrganizedAnalytic)->Unit(benchmark::kMillisecond)->MinTime(1.0);
