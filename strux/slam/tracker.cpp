@@ -103,19 +103,6 @@ std::vector<MatchCandidate> Tracker::LocalMapCandidates(const SlamMap& map) cons
   return out;
 }
 
-std::vector<int> Tracker::MatchLocalMap(const FeatureFrame& frame,
-                                        const Eigen::Isometry3d& T_world_pred,
-                                        const std::vector<MatchCandidate>& candidates) const {
-  const KeypointGrid grid(frame);
-  const Eigen::Isometry3d T_camera_world = T_world_pred.inverse();
-  std::vector<int> matched =
-      MatchByProjection(frame, grid, T_camera_world, candidates, config_.match);
-  if (CountMatched(matched) >= 2 * config_.min_matches) return matched;
-  MatchConfig wide = config_.match;
-  wide.radius_px *= config_.wide_radius_factor;
-  return MatchByProjection(frame, grid, T_camera_world, candidates, wide);
-}
-
 int Tracker::RefinePose(const FeatureFrame& frame, const SlamMap& map,
                         Eigen::Isometry3d* T_world_camera,
                         std::vector<int>* point_of_keypoint) const {
@@ -208,6 +195,49 @@ std::optional<Eigen::Isometry3d> Tracker::Relocalise(const FeatureFrame& frame, 
   return std::nullopt;
 }
 
+void Tracker::TrackLocalMap(const FeatureFrame& frame, const SlamMap& map,
+                            const std::vector<MatchCandidate>& candidates,
+                            const Eigen::Isometry3d& T_world_pred, TrackResult* r) const {
+  const KeypointGrid grid(frame);
+  const Eigen::Isometry3d T_camera_pred = T_world_pred.inverse();
+  MatchConfig wide = config_.match;
+  wide.radius_px *= config_.wide_radius_factor;
+  // Narrow search first; the wide one only when the narrow matches do not give a pose, since in
+  // repeated texture (floor planks, tiles) a wider radius trades correct matches for look-alikes.
+  const MatchConfig* searches[] = {&config_.match, &wide};
+  for (const MatchConfig* search : searches) {
+    std::vector<int> matched = MatchByProjection(frame, grid, T_camera_pred, candidates, *search);
+    const int n = CountMatched(matched);
+    if (n < config_.min_matches) continue;
+    Eigen::Isometry3d T = T_world_pred;
+    const int inliers = RefinePose(frame, map, &T, &matched);
+    if (inliers < r->inliers) continue;
+    r->matches = n;
+    r->inliers = inliers;
+    r->point_of_keypoint = std::move(matched);
+    r->state = TrackingState::kOk;
+    r->T_world_camera = T;
+    if (inliers >= config_.min_inliers) return;
+  }
+  // The prediction is wrong (a jump, a fast turn): descriptor matches with the local map.
+  std::vector<int> matched;
+  if (auto T = RansacAgainst(frame, candidates, &matched)) {
+    const int n = CountMatched(matched);
+    const int inliers = RefinePose(frame, map, &*T, &matched);
+    if (inliers >= r->inliers) {
+      r->matches = n;
+      r->inliers = inliers;
+      r->point_of_keypoint = std::move(matched);
+      r->state = TrackingState::kRecovered;
+      r->T_world_camera = T;
+    }
+  }
+  if (r->inliers < config_.min_inliers) {
+    r->T_world_camera.reset();
+    r->point_of_keypoint.assign(frame.size(), -1);
+  }
+}
+
 bool Tracker::NeedKeyframe(const FeatureFrame& frame, const TrackResult& result,
                            const SlamMap& map) const {
   if (!result.T_world_camera || result.reference_keyframe < 0) return false;
@@ -249,22 +279,7 @@ TrackResult Tracker::Track(const FeatureFrame& frame, double timestamp, const Sl
   }
   const std::vector<MatchCandidate> candidates = LocalMapCandidates(map);
   r.reference_keyframe = reference_keyframe_;
-  if (const auto pred = PredictPose(timestamp)) {
-    Eigen::Isometry3d T = *pred;
-    r.point_of_keypoint = MatchLocalMap(frame, T, candidates);
-    r.matches = CountMatched(r.point_of_keypoint);
-    if (r.matches < config_.min_matches) {
-      if (const auto recovered = RansacAgainst(frame, candidates, &r.point_of_keypoint)) {
-        T = *recovered;
-        r.state = TrackingState::kRecovered;
-      }
-      r.matches = CountMatched(r.point_of_keypoint);
-    } else {
-      r.state = TrackingState::kOk;
-    }
-    r.inliers = RefinePose(frame, map, &T, &r.point_of_keypoint);
-    if (r.inliers >= config_.min_inliers) r.T_world_camera = T;
-  }
+  if (const auto pred = PredictPose(timestamp)) TrackLocalMap(frame, map, candidates, *pred, &r);
   if (!r.T_world_camera) {
     int kf = -1;
     if (auto T = Relocalise(frame, map, &r.point_of_keypoint, &kf)) {

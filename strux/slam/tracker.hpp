@@ -4,9 +4,12 @@
 /// Per frame: predict the pose with a constant-velocity model, match the points of the local
 /// map (the reference keyframe and its covisible keyframes) by projection, refine the pose on
 /// their reprojection and depth residuals with outlier rejection (motion-only optimisation), and
-/// decide whether the frame becomes a keyframe. When the prediction fails (a jump, a fast turn),
-/// the pose is recovered by 3D-3D RANSAC on descriptor matches with the local map; when that
-/// fails the state is `lost`, and each later frame is relocalised against past keyframes.
+/// decide whether the frame becomes a keyframe. The search radius widens only when the narrow
+/// search gives no pose (too few matches, or too few inliers after refinement): in repeated
+/// texture a wide search trades correct matches for look-alikes that can agree on a wrong pose.
+/// When the prediction fails (a jump, a fast turn), the pose is recovered by 3D-3D RANSAC on
+/// descriptor matches with the local map; when that fails the state is `lost`, and each later
+/// frame is relocalised against past keyframes.
 /// Single-threaded; the caller holds the map's lock during Track.
 
 #include <Eigen/Geometry>
@@ -40,11 +43,13 @@ std::optional<TrackingState> TrackingStateFromName(const std::string& name);
 /// Configuration of the tracker.
 struct TrackerConfig {
   MatchConfig match;                     ///< Local-map search around the predicted projection.
-  double wide_radius_factor = 3.0;       ///< Second search, radius times this, when few matched.
+  double wide_radius_factor = 3.0;       ///< Second search, radius times this, when the first
+                                         ///< gives no pose.
   RigidRansacConfig ransac;              ///< Recovery and relocalisation.
   KeypointNoiseConfig noise;             ///< Keypoint pixel and depth noise.
   int min_keypoints_to_start = 300;      ///< Keypoints with depth needed to start the map.
-  int min_matches = 30;                  ///< Fewer matches after both searches: recovery.
+  int min_matches = 30;                  ///< A search with fewer matches is not refined (the
+                                         ///< next one runs: wide search, then recovery).
   int min_inliers = 25;                  ///< Fewer inliers after refinement: not tracked.
   int local_keyframes = 12;              ///< Covisible keyframes whose points form the local map.
   double max_time_gap_s = 0.5;           ///< A larger gap resets the constant-velocity model, s.
@@ -123,8 +128,11 @@ class Tracker {
  private:
   std::optional<Eigen::Isometry3d> PredictPose(double timestamp) const;
   std::vector<MatchCandidate> LocalMapCandidates(const SlamMap& map) const;
-  std::vector<int> MatchLocalMap(const FeatureFrame& frame, const Eigen::Isometry3d& T_world_pred,
-                                 const std::vector<MatchCandidate>& candidates) const;
+  /// Narrow search, wide search, RANSAC recovery, until one gives min_inliers (fills `r`;
+  /// leaves r->T_world_camera empty when none does).
+  void TrackLocalMap(const FeatureFrame& frame, const SlamMap& map,
+                     const std::vector<MatchCandidate>& candidates,
+                     const Eigen::Isometry3d& T_world_pred, TrackResult* r) const;
   int RefinePose(const FeatureFrame& frame, const SlamMap& map, Eigen::Isometry3d* T_world_camera,
                  std::vector<int>* point_of_keypoint) const;
   std::optional<Eigen::Isometry3d> RansacAgainst(const FeatureFrame& frame,

@@ -4,17 +4,13 @@
 #include <gtest/gtest.h>
 
 #include "strux/geometry/random.hpp"
+#include "tests/slam/descriptors.hpp"
 
 namespace strux::slam {
 namespace {
 
-Descriptor RandomDescriptor(Rng& rng) { return {rng.Next(), rng.Next(), rng.Next(), rng.Next()}; }
-
-/// `d` with `bits` of its low bits flipped.
-Descriptor Flip(Descriptor d, int bits) {
-  for (int b = 0; b < bits; ++b) d[b / 64] ^= 1ull << (b % 64);
-  return d;
-}
+using testing::Flip;
+using testing::RandomDescriptor;
 
 /// A frame whose keypoints are the projections of `points` (depth measured) at identity pose.
 FeatureFrame FrameOf(const std::vector<Eigen::Vector3d>& points,
