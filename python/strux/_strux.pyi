@@ -592,6 +592,12 @@ class RoomConfig:
     occluder_max_gap_m: float
     occluder_min_overlap: float
     occluder_top_margin_m: float
+    crossing_min_depth_m: float
+    crossing_min_ratio: float
+    crossing_end_margin_m: float
+    crossing_length_ratio: float
+    raised_floor_min_m: float
+    raised_floor_max_m: float
     door_min_width_m: float
     door_max_width_m: float
     door_probe_m: float

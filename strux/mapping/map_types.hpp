@@ -126,10 +126,12 @@ struct Door {
 
 /// Spaces of a map: rooms and corridors, doors, and the walls the room checks rejected.
 struct Layout {
-  std::vector<Room> rooms;             ///< Rooms and corridors.
-  std::vector<Door> doors;             ///< Doors.
-  std::vector<int> rejected_wall_ids;  ///< Walls inside a room or in front of a wall
-                                       ///< (furniture, partitions): not walls of the map.
+  std::vector<Room> rooms;              ///< Rooms and corridors.
+  std::vector<Door> doors;              ///< Doors.
+  std::vector<int> rejected_wall_ids;   ///< Walls inside a room or in front of a wall
+                                        ///< (furniture, partitions): not walls of the map.
+  std::vector<int> rejected_floor_ids;  ///< Floors above the main floor, lower than a storey
+                                        ///< (shelf bases, platforms): not floors of the map.
 };
 
 }  // namespace strux::mapping

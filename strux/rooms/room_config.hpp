@@ -52,6 +52,13 @@ struct RoomConfig {
   double occluder_max_gap_m = 1.2;     ///< faces the same way (cabinet front, shelf).
   double occluder_min_overlap = 0.3;   ///< Share of the front's length overlapping it.
   double occluder_top_margin_m = 0.1;  ///< The front's top lies this below the wall's.
+  // A wall that passes through a much longer wall where that one is observed (CrossingWalls).
+  double crossing_min_depth_m = 0.08;  ///< It reaches at least this to both sides of it, m,
+  double crossing_min_ratio = 0.2;     ///< ... its shorter reach this share of the longer;
+  double crossing_end_margin_m = 0.4;  ///< the crossing lies this far inside the other's spans;
+  double crossing_length_ratio = 2.0;  ///< the other wall is this many times as long.
+  double raised_floor_min_m = 0.05;    ///< A floor this far above the main floor (and ...
+  double raised_floor_max_m = 1.8;     ///< ... at most this, a storey is higher) is a platform.
   // Doors.
   double door_min_width_m = 0.6;  ///< Narrowest door gap.
   double door_max_width_m = 2.0;  ///< Widest door gap.
@@ -103,6 +110,13 @@ struct RoomConfig {
     if (!(occluder_min_overlap >= 0.0 && occluder_min_overlap <= 1.0))
       fail("occluder_min_overlap: must be in [0, 1]");
     if (!(occluder_top_margin_m >= 0.0)) fail("occluder_top_margin_m: must be >= 0");
+    positive(crossing_min_depth_m, "crossing_min_depth_m: must be > 0");
+    if (!(crossing_min_ratio >= 0.0)) fail("crossing_min_ratio: must be >= 0");
+    if (!(crossing_end_margin_m >= 0.0)) fail("crossing_end_margin_m: must be >= 0");
+    if (!(crossing_length_ratio >= 1.0)) fail("crossing_length_ratio: must be >= 1");
+    positive(raised_floor_min_m, "raised_floor_min_m: must be > 0");
+    if (!(raised_floor_max_m >= raised_floor_min_m))
+      fail("raised_floor_max_m: must be >= raised_floor_min_m");
     positive(door_min_width_m, "door_min_width_m: must be > 0");
     if (!(door_max_width_m >= door_min_width_m))
       fail("door_max_width_m: must be >= door_min_width_m");
@@ -143,6 +157,12 @@ struct RoomConfig {
     v("occluder_max_gap_m", self.occluder_max_gap_m);
     v("occluder_min_overlap", self.occluder_min_overlap);
     v("occluder_top_margin_m", self.occluder_top_margin_m);
+    v("crossing_min_depth_m", self.crossing_min_depth_m);
+    v("crossing_min_ratio", self.crossing_min_ratio);
+    v("crossing_end_margin_m", self.crossing_end_margin_m);
+    v("crossing_length_ratio", self.crossing_length_ratio);
+    v("raised_floor_min_m", self.raised_floor_min_m);
+    v("raised_floor_max_m", self.raised_floor_max_m);
     v("door_min_width_m", self.door_min_width_m);
     v("door_max_width_m", self.door_max_width_m);
     v("door_probe_m", self.door_probe_m);

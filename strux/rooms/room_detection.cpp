@@ -346,6 +346,23 @@ mapping::Layout ToLayout(const PlanInput& in, Pass pass, const std::vector<bool>
   return layout;
 }
 
+// Removes the raised floors (RaisedFloors) from `in`; returns their component ids, ascending.
+std::vector<int> DropRaisedFloors(const RoomConfig& config, PlanInput* in) {
+  const std::vector<int> raised = RaisedFloors(in->floors, in->frame, config);
+  std::vector<int> ids;
+  std::vector<FloorPatch2d> kept;
+  for (size_t k = 0; k < in->floors.size(); ++k) {
+    if (std::find(raised.begin(), raised.end(), static_cast<int>(k)) != raised.end()) {
+      ids.push_back(in->floors[k].component_id);
+    } else {
+      kept.push_back(std::move(in->floors[k]));
+    }
+  }
+  in->floors = std::move(kept);
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
 void Deactivate(const std::vector<int>& walls, std::vector<bool>* active) {
   for (int w : walls) (*active)[w] = false;
 }
@@ -362,10 +379,16 @@ mapping::Layout DetectLayout(const std::vector<mapping::MapComponent>& component
                              const std::vector<Eigen::Vector3d>& camera_path_world,
                              const Eigen::Vector3d& up_world, const RoomConfig& config) {
   config.Validate();
-  const PlanInput in = ProjectInput(components, camera_path_world, up_world);
-  if (in.walls.empty()) return {};
+  PlanInput in = ProjectInput(components, camera_path_world, up_world);
+  const std::vector<int> raised_floors = DropRaisedFloors(config, &in);
+  if (in.walls.empty()) {
+    mapping::Layout layout;
+    layout.rejected_floor_ids = raised_floors;
+    return layout;
+  }
   std::vector<bool> active(in.walls.size(), true);
   Deactivate(OccludingFronts(in.walls, in.path_2d, config), &active);
+  Deactivate(CrossingWalls(in.walls, config), &active);
   std::vector<std::vector<Interval>> spans = ClosedSpans(in.walls, active, config);
   Regions regions = FindRegions(in, spans, config);
   Pass pass = FindSpaces(in, spans, regions, config);
@@ -384,7 +407,9 @@ mapping::Layout DetectLayout(const std::vector<mapping::MapComponent>& component
     regions = FindRegions(in, spans, config);
   }
   if (changed) pass = FindSpaces(in, spans, regions, config);
-  return ToLayout(in, pass, active, config);
+  mapping::Layout layout = ToLayout(in, pass, active, config);
+  layout.rejected_floor_ids = raised_floors;
+  return layout;
 }
 
 }  // namespace strux::rooms

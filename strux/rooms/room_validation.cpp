@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+
+#include "strux/mapping/segments.hpp"
 
 namespace strux::rooms {
 
@@ -90,7 +93,108 @@ bool DeepInside(const Polygon2d& outline, const std::vector<Eigen::Vector2d>& pt
   });
 }
 
+// Whether `a` passes through `b` inside one of `b_spans` (see CrossingWalls).
+bool PassesThrough(const WallLine2d& a, const WallLine2d& b, const std::vector<Interval>& b_spans,
+                   const RoomConfig& config) {
+  const double sin_par = std::sin(config.parallel_angle_deg * M_PI / 180.0);
+  if (std::abs(a.normal.x() * b.normal.y() - a.normal.y() * b.normal.x()) < sin_par) return false;
+  double behind = 0.0, in_front = 0.0;
+  for (const Interval& i : a.observed) {
+    for (const double s : {i.first, i.second}) {
+      const double d = b.Distance(a.At(s));
+      behind = std::max(behind, -d);
+      in_front = std::max(in_front, d);
+    }
+  }
+  // A wall that ends at `b` (a corner or a T, from either side) pokes past its line only by its
+  // outline's noise, a small share of its reach on the other side; a plane fitted across two
+  // surfaces lies on both sides.
+  const double depth = config.crossing_min_depth_m;
+  if (std::min(behind, in_front) <
+      std::max(depth, config.crossing_min_ratio * std::max(behind, in_front))) {
+    return false;
+  }
+  Eigen::Vector2d x;
+  if (!Intersect(a, b, &x)) return false;
+  const double s = b.Param(x), margin = config.crossing_end_margin_m;
+  return std::any_of(b_spans.begin(), b_spans.end(), [&](const Interval& span) {
+    return s >= span.first + margin && s <= span.second - margin;
+  });
+}
+
+// Height along up of `plane_world` above plan point `q`; NaN for a near-vertical plane.
+double PlaneHeightAt(const Plane& plane_world, const PlanFrame& frame, const Eigen::Vector2d& q) {
+  const double n_up = plane_world.normal.dot(frame.up);
+  if (std::abs(n_up) < 0.5) return std::numeric_limits<double>::quiet_NaN();
+  return -(plane_world.d + plane_world.normal.dot(frame.To3d(q, 0.0))) / n_up;
+}
+
+double OutlineArea(const FloorPatch2d& f) {
+  double sum = 0.0;
+  for (const Polygon2d& p : f.outlines) sum += Area(p);
+  return sum;
+}
+
+// Area-weighted centroid of a floor's outlines (plan), or nullopt without area.
+std::optional<Eigen::Vector2d> OutlineCentroid(const FloorPatch2d& f) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  double weight = 0.0;
+  for (const Polygon2d& p : f.outlines) {
+    const double a = Area(p);
+    sum += a * mapping::VertexMean(p);
+    weight += a;
+  }
+  if (!(weight > 0.0)) return std::nullopt;
+  return sum / weight;
+}
+
 }  // namespace
+
+std::vector<int> CrossingWalls(const std::vector<WallLine2d>& walls, const RoomConfig& config) {
+  const std::vector<std::vector<Interval>> spans =
+      ClosedSpans(walls, std::vector<bool>(walls.size(), true), config);
+  std::vector<int> out;
+  for (size_t i = 0; i < walls.size(); ++i) {
+    for (size_t j = 0; j < walls.size(); ++j) {
+      if (i == j ||
+          walls[j].ObservedLength() < config.crossing_length_ratio * walls[i].ObservedLength()) {
+        continue;
+      }
+      if (PassesThrough(walls[i], walls[j], spans[j], config)) {
+        out.push_back(static_cast<int>(i));
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<int> RaisedFloors(const std::vector<FloorPatch2d>& floors, const PlanFrame& frame,
+                              const RoomConfig& config) {
+  std::vector<int> out;
+  size_t main = floors.size();
+  double main_area = 0.0;
+  for (size_t k = 0; k < floors.size(); ++k) {
+    const double a = OutlineArea(floors[k]);
+    if (a > main_area) main = k, main_area = a;
+  }
+  if (main == floors.size()) return out;
+  Polygon2d main_points;
+  for (const Polygon2d& p : floors[main].outlines) {
+    main_points.insert(main_points.end(), p.begin(), p.end());
+  }
+  const Polygon2d hull = ConvexHull(main_points);
+  for (size_t k = 0; k < floors.size(); ++k) {
+    const std::optional<Eigen::Vector2d> c = OutlineCentroid(floors[k]);
+    if (k == main || !c || !PointInPolygon(hull, *c)) continue;
+    const double rise = PlaneHeightAt(floors[k].plane_world, frame, *c) -
+                        PlaneHeightAt(floors[main].plane_world, frame, *c);
+    if (rise >= config.raised_floor_min_m && rise <= config.raised_floor_max_m) {
+      out.push_back(static_cast<int>(k));
+    }
+  }
+  return out;
+}
 
 std::vector<int> OccludingFronts(const std::vector<WallLine2d>& walls,
                                  const std::vector<Eigen::Vector2d>& path_2d,

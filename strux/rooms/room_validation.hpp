@@ -7,7 +7,12 @@
 ///    surface is a cabinet front, a shelf or a low partition, not a floor-to-ceiling wall;
 ///  - it is a short surface standing out from a wall, perpendicular to it, that ends lower than
 ///    the walls reach: the side of a cupboard or a cabinet run;
-///  - it lies inside a room's floor outline, away from the outline: furniture or a partition.
+///  - it lies inside a room's floor outline, away from the outline: furniture or a partition;
+///  - it passes through a longer wall where that wall is observed: a camera sees no surface behind
+///    a wall's face, and a real wall meets another only at its end (a corner or a T), so the plane
+///    is a per-frame fit across two surfaces (a wall and a door leaf, a shelf, a cabinet side).
+/// And a horizontal plane labelled floor is not a floor when it lies above the main floor of the
+/// map, inside its extent, lower than a storey: a shelf base, a platform or a table top.
 
 #include <vector>
 
@@ -35,5 +40,20 @@ std::vector<int> OccludingFronts(const std::vector<WallLine2d>& walls,
 std::vector<int> InteriorWalls(const std::vector<WallLine2d>& walls,
                                const std::vector<bool>& active,
                                const std::vector<Polygon2d>& outlines, const RoomConfig& config);
+
+/// Indices of the walls that pass through a wall with crossing_length_ratio times their observed
+/// length: not parallel to it (parallel_angle_deg), their observed extent reaching at least
+/// crossing_min_depth_m to both sides of its line, the shorter reach at least crossing_min_ratio
+/// of the longer, and the crossing at least crossing_end_margin_m inside one of its closed spans
+/// (ClosedSpans of all walls). A wall that ends at another (a corner or a T, from either side)
+/// pokes past its line only by the noise of its outline, and the other's end pokes past the corner
+/// the same way.
+std::vector<int> CrossingWalls(const std::vector<WallLine2d>& walls, const RoomConfig& config);
+
+/// Indices of the `floors` whose plane lies raised_floor_min_m .. raised_floor_max_m above the
+/// main floor's (the floor with the largest outline area) at their outline centroid, measured
+/// along `frame.up`, with that centroid inside the convex hull of the main floor's outlines.
+std::vector<int> RaisedFloors(const std::vector<FloorPatch2d>& floors, const PlanFrame& frame,
+                              const RoomConfig& config);
 
 }  // namespace strux::rooms

@@ -196,9 +196,10 @@ namespace {
 
 /// Step 1: the reliable wall and floor components, not rejected by the layout, ascending ids,
 /// with their keyframe indices kept in range, sorted and unique.
-void KeepReliableComponents(std::vector<MapComponent> components,
-                            const std::vector<int>& rejected_wall_ids, SceneGraph& g) {
-  const std::set<int> rejected(rejected_wall_ids.begin(), rejected_wall_ids.end());
+void KeepReliableComponents(std::vector<MapComponent> components, const mapping::Layout& layout,
+                            SceneGraph& g) {
+  std::set<int> rejected(layout.rejected_wall_ids.begin(), layout.rejected_wall_ids.end());
+  rejected.insert(layout.rejected_floor_ids.begin(), layout.rejected_floor_ids.end());
   for (auto& c : components) {
     const bool building = c.label == SemanticClass::kWall || c.label == SemanticClass::kFloor;
     if (!c.valid || !building || rejected.count(c.id)) continue;
@@ -293,7 +294,7 @@ SceneGraph BuildSceneGraph(std::vector<mapping::MapComponent> components, mappin
   SceneGraph g;
   g.up_world = up_world.normalized();
   g.keyframes = std::move(keyframes);
-  KeepReliableComponents(std::move(components), layout.rejected_wall_ids, g);
+  KeepReliableComponents(std::move(components), layout, g);
   AddSpaces(std::move(layout), g);
   BuildStoreys(g, config);  // step 3
   AddLayerEdges(g);

@@ -123,11 +123,11 @@ struct GraphCounts {
 /// Builds the layered graph from a map's components, its layout and its keyframes.
 ///
 /// Only reliable components enter the graph: `valid`, labelled kWall or kFloor, and not among
-/// `layout.rejected_wall_ids`. Components are sorted by id. References to components, rooms or
-/// keyframes that are not in the graph are dropped (a room's wall ids; a room's floor or a
-/// door's wall becomes -1; a door's space ids; a component's keyframe indices, which are also
-/// sorted and made unique). Storeys cluster the heights (up . point) of the floor components
-/// (outline centroid) and of the spaces without a floor (floor outline centroid) with
+/// `layout.rejected_wall_ids` and `rejected_floor_ids`. Components are sorted by id. References to
+/// components, rooms or keyframes that are not in the graph are dropped (a room's wall ids; a
+/// room's floor or a door's wall becomes -1; a door's space ids; a component's keyframe indices,
+/// which are also sorted and made unique). Storeys cluster the heights (up . point) of the floor
+/// components (outline centroid) and of the spaces without a floor (floor outline centroid) with
 /// single-linkage gaps below `config.storey_gap_m`; a storey's height is the
 /// observation-weighted mean of its floors' heights (mean of its spaces' heights without
 /// floors). `up_world` need not be unit (it is normalized); a zero vector throws

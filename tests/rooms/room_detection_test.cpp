@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <set>
 #include <string>
 
@@ -314,6 +315,58 @@ TEST(DetectLayout, FullHeightWallInFrontOfAnotherIsKept) {
   EXPECT_FALSE(Rejected(layout, 7));
   ASSERT_EQ(layout.rooms.size(), 1u);
   EXPECT_TRUE(HasWall(layout.rooms[0], 7));
+}
+
+TEST(DetectLayout, PlaneFittedAcrossAWallIsRejected) {
+  // A 0.9 m piece at 20 deg to the x = 0 wall, half of it behind that wall's face (a per-frame
+  // fit across the wall and a door leaf or a shelf standing at it).
+  std::vector<MapComponent> map = WallLoop(1, Rect(0, 0, 5, 4));  // wall 4 is the x = 0 wall
+  const Vector2d dir(std::sin(20 * M_PI / 180), std::cos(20 * M_PI / 180));
+  map.push_back(Wall(7, Vector2d(0, 2) - 0.45 * dir, Vector2d(0, 2) + 0.45 * dir, {1, 2}));
+  map.push_back(Floor(10, Rect(0, 0, 5, 4)));
+  const Layout layout = DetectLayout(map, kRoomWalk, Vector3d::UnitZ());
+  EXPECT_TRUE(Rejected(layout, 7));
+  EXPECT_FALSE(Rejected(layout, 4));
+  ASSERT_EQ(layout.rooms.size(), 1u);
+  EXPECT_EQ(layout.rooms[0].wall_ids.size(), 4u);
+  // The same piece standing in front of the wall, touching it, is not rejected by this test.
+  map[4] = Wall(7, Vector2d(0.1, 2), Vector2d(0.1, 2) + 0.9 * dir, {1, 2});
+  EXPECT_FALSE(Rejected(DetectLayout(map, kRoomWalk, Vector3d::UnitZ()), 7));
+}
+
+TEST(DetectLayout, WallsMeetingAtATWithNoisyEndsAreKept) {
+  // The wall of the next room ends at the room's x = 5 wall from behind, its outline poking
+  // 0.15 m into the room; the room's y = 0 wall pokes 0.2 m past its corner. Neither crosses.
+  std::vector<MapComponent> map = WallLoop(1, Rect(0, 0, 5, 4));
+  map[0] = Wall(1, {-0.2, 0}, {5, 0}, {2, 1});
+  map.push_back(Wall(7, {8, 2}, {4.85, 2}, {6, 3}));
+  map.push_back(Floor(10, Rect(0, 0, 5, 4)));
+  const Layout layout = DetectLayout(map, kRoomWalk, Vector3d::UnitZ());
+  EXPECT_FALSE(Rejected(layout, 7));
+  EXPECT_FALSE(Rejected(layout, 1));
+  EXPECT_FALSE(Rejected(layout, 4));
+}
+
+TEST(DetectLayout, FloorAboveTheMainFloorIsRejected) {
+  std::vector<MapComponent> map = WallLoop(1, Rect(0, 0, 5, 4));
+  map.push_back(Floor(10, Rect(0, 0, 5, 4)));
+  MapComponent shelf_base = Floor(11, Rect(0.05, 1, 0.35, 3));  // 8 cm up, against a wall
+  shelf_base.plane_world.d = -0.08;
+  MapComponent noisy = Floor(12, Rect(3, 1, 4, 2));  // 2 cm up: the floor itself
+  noisy.plane_world.d = -0.02;
+  MapComponent upstairs = Floor(13, Rect(1, 1, 4, 3));  // the next storey
+  upstairs.plane_world.d = -2.8;
+  MapComponent outside = Floor(14, Rect(7, 0, 9, 2));  // a raised floor beyond this floor
+  outside.plane_world.d = -0.15;
+  for (const MapComponent& f : {shelf_base, noisy, upstairs, outside}) map.push_back(f);
+  const Layout layout = DetectLayout(map, kRoomWalk, Vector3d::UnitZ());
+  EXPECT_EQ(layout.rejected_floor_ids, std::vector<int>{11});
+  ASSERT_EQ(layout.rooms.size(), 1u);
+  EXPECT_EQ(layout.rooms[0].floor_id, 10);
+  // Without walls the floors are still checked.
+  map.erase(map.begin(), map.begin() + 4);
+  EXPECT_EQ(DetectLayout(map, kRoomWalk, Vector3d::UnitZ()).rejected_floor_ids,
+            std::vector<int>{11});
 }
 
 TEST(DetectLayout, UnobservedCornersAreClosed) {
