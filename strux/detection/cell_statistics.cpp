@@ -66,7 +66,7 @@ int PaddedCols(int cols) { return (cols + kLanes - 1) / kLanes * kLanes; }
 /// values into the range test (see SampleDepth), so the loops stay branch-free and vectorize.
 inline float ValidDepth(uint32_t r, float inv_scale, float lo, float hi) {
   const float z = static_cast<float>(static_cast<int32_t>(r)) * inv_scale;
-  return (z >= lo) & (z <= hi) ? z : 0.0f;
+  return ((z >= lo) & (z <= hi)) ? z : 0.0f;
 }
 
 }  // namespace
@@ -104,7 +104,7 @@ void SampleDepth(const DepthImage& depth, const PinholeCamera& camera, const Sam
         const float z = ValidDepth(row[i * st], inv_scale, lo_raw, hi_raw);
         const float xf = s.x_of_col[i];
         const float r2 = z * z * (1.0f + xf * xf + yf * yf);
-        zrow[i] = (r2 >= rmin2) & (r2 <= rmax2) ? z : 0.0f;
+        zrow[i] = ((r2 >= rmin2) & (r2 <= rmax2)) ? z : 0.0f;
       }
     } else if (st == 2) {
       // Stride 2 (the default at VGA): each sample is the low half of a 32-bit pair of pixels
