@@ -92,31 +92,6 @@ std::vector<std::vector<int32_t>> GatherInliers(const SampleGrid& grid, int min_
   return pixels;
 }
 
-namespace {
-
-/// Sums of w (cov + (m - origin)(m - origin)^T) over cells, six distinct entries, added to a
-/// CentredPlaneStats at once: the same sums as AddMoments per cell (same operations in the
-/// same order), without a 3x3 matrix per cell.
-struct CellMoments {
-  double w = 0.0, s[3] = {0, 0, 0}, o[6] = {0, 0, 0, 0, 0, 0};
-  void Add(double wc, const float* mean, const float* cov, const Eigen::Vector3d& origin) {
-    const double m[3] = {mean[0] - origin.x(), mean[1] - origin.y(), mean[2] - origin.z()};
-    w += wc;
-    for (int a = 0; a < 3; ++a) s[a] += wc * m[a];
-    static constexpr int kRow[6] = {0, 0, 0, 1, 1, 2}, kCol[6] = {0, 1, 2, 1, 2, 2};
-    for (int e = 0; e < 6; ++e) o[e] += wc * (cov[e] + m[kRow[e]] * m[kCol[e]]);
-  }
-  void AddTo(CentredPlaneStats& sums) const {
-    sums.stats.count += w;
-    sums.stats.sum += Eigen::Vector3d(s[0], s[1], s[2]);
-    Eigen::Matrix3d outer;
-    outer << o[0], o[1], o[2], o[1], o[3], o[4], o[2], o[4], o[5];
-    sums.stats.sum_outer += outer;
-  }
-};
-
-}  // namespace
-
 Plane RefitRegion(const SampleGrid& grid, const OrganizedConfig& cfg, const DepthNoiseModel& noise,
                   int r, const OrganizedScratch& s) {
   const Region& R = s.regions[r];
@@ -130,7 +105,7 @@ Plane RefitRegion(const SampleGrid& grid, const OrganizedConfig& cfg, const Dept
     const WorkPlane P{pass.plane.normal.cast<float>(), static_cast<float>(pass.plane.d)};
     // Cells of a planar region (sigma(z) barely varies inside one) enter through their mean and
     // covariance with the weight at their mean depth; the cut applies to their RMS distance.
-    CellMoments cells;
+    MomentSums cells;
     for (const int32_t c : R.cells) {
       const double sigma = s.cell_sigma[c];
       if (!pass.Keeps(CellMeanSquaredDistance(s, c, P), sigma)) continue;

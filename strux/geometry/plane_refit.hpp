@@ -26,13 +26,8 @@ struct CentredPlaneStats {
   /// Adds point `p` with weight `w` (> 0).
   void Add(const Eigen::Vector3d& p, double w) { stats.Add(p - origin, w); }
   /// Adds a set of points given by their mean and covariance (about that mean), with total
-  /// weight `w` (for n points of equal weight w_i: w = n w_i). O(1).
-  void AddMoments(double w, const Eigen::Vector3d& mean, const Eigen::Matrix3d& cov) {
-    const Eigen::Vector3d m = mean - origin;
-    stats.count += w;
-    stats.sum += w * m;
-    stats.sum_outer.noalias() += w * (cov + m * m.transpose());
-  }
+  /// weight `w` (for n points of equal weight w_i: w = n w_i). O(1). MomentSums adds many.
+  void AddMoments(double w, const Eigen::Vector3d& mean, const Eigen::Matrix3d& cov);
   /// The weighted least-squares plane, normal toward the origin of the points' frame (the
   /// camera for camera-frame points); std::nullopt for no weight or fewer than 3 points' worth.
   std::optional<Plane> Fit() const {
@@ -45,6 +40,41 @@ struct CentredPlaneStats {
         .OrientedToward(Eigen::Vector3d::Zero());
   }
 };
+
+/// The moments of many point sets (e.g. the cells of a region) summed before they enter a
+/// CentredPlaneStats, in the six distinct entries of the symmetric outer sums: no 3x3 matrix per
+/// set, for the thousands of cells a refit adds.
+struct MomentSums {
+  double w = 0.0;                    ///< Total weight.
+  double s[3] = {0, 0, 0};           ///< Weighted sum of (mean - origin).
+  double o[6] = {0, 0, 0, 0, 0, 0};  ///< xx, xy, xz, yy, yz, zz of the weighted outer sums.
+
+  /// Adds a set of total weight `wc` with mean `mean[3]` and covariance `cov[6]` (packed as o).
+  template <class T>
+  void Add(double wc, const T* mean, const T* cov, const Eigen::Vector3d& origin) {
+    const double m[3] = {mean[0] - origin.x(), mean[1] - origin.y(), mean[2] - origin.z()};
+    w += wc;
+    for (int a = 0; a < 3; ++a) s[a] += wc * m[a];
+    static constexpr int kRow[6] = {0, 0, 0, 1, 1, 2}, kCol[6] = {0, 1, 2, 1, 2, 2};
+    for (int e = 0; e < 6; ++e) o[e] += wc * (cov[e] + m[kRow[e]] * m[kCol[e]]);
+  }
+  /// Adds the sums to `sums` (whose origin the sets were added with).
+  void AddTo(CentredPlaneStats& sums) const {
+    sums.stats.count += w;
+    sums.stats.sum += Eigen::Vector3d(s[0], s[1], s[2]);
+    Eigen::Matrix3d outer;
+    outer << o[0], o[1], o[2], o[1], o[3], o[4], o[2], o[4], o[5];
+    sums.stats.sum_outer += outer;
+  }
+};
+
+inline void CentredPlaneStats::AddMoments(double w, const Eigen::Vector3d& mean,
+                                          const Eigen::Matrix3d& cov) {
+  const double packed[6] = {cov(0, 0), cov(0, 1), cov(0, 2), cov(1, 1), cov(1, 2), cov(2, 2)};
+  MomentSums m;
+  m.Add(w, mean.data(), packed, origin);
+  m.AddTo(*this);
+}
 
 /// RMS distance to `plane` of the points summarised by `stats` (from their moments), metres.
 inline double RmsDistance(const PlaneStats& stats, const Plane& plane) {

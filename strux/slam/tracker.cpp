@@ -204,33 +204,28 @@ void Tracker::TrackLocalMap(const FeatureFrame& frame, const SlamMap& map,
   wide.radius_px *= config_.wide_radius_factor;
   // Narrow search first; the wide one only when the narrow matches do not give a pose, since in
   // repeated texture (floor planks, tiles) a wider radius trades correct matches for look-alikes.
-  const MatchConfig* searches[] = {&config_.match, &wide};
-  for (const MatchConfig* search : searches) {
-    std::vector<int> matched = MatchByProjection(frame, grid, T_camera_pred, candidates, *search);
+  // Refines `T` on `matched` and keeps the result when it has the most inliers so far.
+  auto refine_and_keep = [&](Eigen::Isometry3d T, std::vector<int> matched, TrackingState state) {
     const int n = CountMatched(matched);
-    if (n < config_.min_matches) continue;
-    Eigen::Isometry3d T = T_world_pred;
     const int inliers = RefinePose(frame, map, &T, &matched);
-    if (inliers < r->inliers) continue;
+    if (inliers < r->inliers) return;
     r->matches = n;
     r->inliers = inliers;
     r->point_of_keypoint = std::move(matched);
-    r->state = TrackingState::kOk;
+    r->state = state;
     r->T_world_camera = T;
-    if (inliers >= config_.min_inliers) return;
+  };
+  const MatchConfig* searches[] = {&config_.match, &wide};
+  for (const MatchConfig* search : searches) {
+    std::vector<int> matched = MatchByProjection(frame, grid, T_camera_pred, candidates, *search);
+    if (CountMatched(matched) < config_.min_matches) continue;
+    refine_and_keep(T_world_pred, std::move(matched), TrackingState::kOk);
+    if (r->inliers >= config_.min_inliers) return;
   }
   // The prediction is wrong (a jump, a fast turn): descriptor matches with the local map.
   std::vector<int> matched;
   if (auto T = RansacAgainst(frame, candidates, &matched)) {
-    const int n = CountMatched(matched);
-    const int inliers = RefinePose(frame, map, &*T, &matched);
-    if (inliers >= r->inliers) {
-      r->matches = n;
-      r->inliers = inliers;
-      r->point_of_keypoint = std::move(matched);
-      r->state = TrackingState::kRecovered;
-      r->T_world_camera = T;
-    }
+    refine_and_keep(*T, std::move(matched), TrackingState::kRecovered);
   }
   if (r->inliers < config_.min_inliers) {
     r->T_world_camera.reset();

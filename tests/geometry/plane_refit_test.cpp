@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 #include <vector>
 
 #include "strux/geometry/random.hpp"
@@ -58,6 +59,27 @@ TEST(RmsDistance, MatchesKnownData) {
   const Plane x0{Eigen::Vector3d(1, 0, 0), 0.0};
   EXPECT_NEAR(RmsDistance(s, x0), std::sqrt(2.0 / 3.0), 1e-12);  // 1, 1, 0
   EXPECT_EQ(RmsDistance(PlaneStats{}, z2), 0.0);
+}
+
+TEST(MomentSums, ManySetsEqualAddingEachSet) {
+  // Two point sets (float means and packed covariances, as the detector's cells) summed in one
+  // MomentSums equal the two added through AddMoments.
+  const float mean_a[3] = {0.1f, -0.2f, 2.0f}, cov_a[6] = {0.02f, 0.001f, 0, 0.03f, 0, 1e-4f};
+  const float mean_b[3] = {0.5f, 0.3f, 2.2f}, cov_b[6] = {0.01f, 0, 0.002f, 0.02f, 0.001f, 2e-4f};
+  CentredPlaneStats batched, each;
+  batched.origin = each.origin = Eigen::Vector3d(0.3, 0.0, 2.1);
+  MomentSums sums;
+  sums.Add(4.0, mean_a, cov_a, batched.origin);
+  sums.Add(2.5, mean_b, cov_b, batched.origin);
+  sums.AddTo(batched);
+  for (const auto& [w, m, c] : {std::tuple{4.0, mean_a, cov_a}, std::tuple{2.5, mean_b, cov_b}}) {
+    Eigen::Matrix3d cov;
+    cov << c[0], c[1], c[2], c[1], c[3], c[4], c[2], c[4], c[5];
+    each.AddMoments(w, Eigen::Vector3f(m[0], m[1], m[2]).cast<double>(), cov);
+  }
+  EXPECT_NEAR(batched.stats.count, 6.5, 1e-12);
+  EXPECT_TRUE(batched.stats.sum.isApprox(each.stats.sum, 1e-12));
+  EXPECT_TRUE(batched.stats.sum_outer.isApprox(each.stats.sum_outer, 1e-12));
 }
 
 TEST(CentredPlaneStats, AddMomentsEqualsAddingThePoints) {
