@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "strux/geometry/plane_refit.hpp"
@@ -284,6 +285,7 @@ namespace {
 /// its columns whose topmost pixel is in the image's top rows (the wall leaves the image).
 struct ComponentHeights {
   std::vector<double> heights;
+  std::vector<int> top_row;  ///< Per image column its topmost pixel's row; height if none.
   double top_at_border = 0.0;
 };
 
@@ -293,7 +295,8 @@ ComponentHeights HeightsOf(const std::vector<DetectedPlane>& planes, const Compo
                            const Eigen::Vector3d& up_cam) {
   ComponentHeights out;
   const int W = depth.width(), H = depth.height();
-  std::vector<int> top(static_cast<size_t>(W), H);
+  std::vector<int>& top = out.top_row;
+  top.assign(static_cast<size_t>(W), H);
   auto visit = [&](const std::vector<int32_t>& pixels) {
     for (const int32_t px : pixels) {
       if (px < 0 || px >= W * H) continue;
@@ -330,24 +333,92 @@ bool SurfaceOnTop(const std::vector<DetectedPlane>& planes, const Plane& wall_ca
   return false;
 }
 
+/// A wall's top edge as FurnitureTopTest sees it: its height and its per-column top rows.
+struct WallTop {
+  double top_cam = 0.0;      ///< 95th percentile height along up_cam; +inf if it leaves the image.
+  std::vector<int> top_row;  ///< Per column the topmost pixel's row (no_row if none).
+  int no_row = 0;            ///< The image height.
+};
+
+/// True when the wall `behind` stands behind `front` as the wall a cabinet or shelf stands
+/// against: parallel (within 10 degrees); behind the front's centroid by more than
+/// furniture_surface_tol_m plus three sigma of two depth measurements there (pieces of one noisy
+/// far wall are not a wall behind another), and by at most furniture_surface_reach_m; higher by
+/// more than the tolerance; and seen above the front's top edge in most of the front's columns.
+/// Then the front's top edge is real, not where an occluder cuts a wall off.
+bool StandsAgainst(const Component& front, const WallTop& front_top, const Component& behind,
+                   const WallTop& behind_top, int stride_px, const SensorConfig& sensor,
+                   const CompletionConfig& config) {
+  if (behind.plane_cam.normal.dot(front.plane_cam.normal) < std::cos(10.0 * M_PI / 180.0))
+    return false;
+  // Canonical planes face the camera: a point in front of `behind` has a positive distance.
+  const double gap_m = behind.plane_cam.SignedDistance(front.centroid_cam);
+  const double noise_m =
+      3.0 * std::sqrt(2.0) * sensor.depth_noise.Sigma(std::max(0.0, front.centroid_cam.z()));
+  if (gap_m <= config.furniture_surface_tol_m + noise_m || gap_m > config.furniture_surface_reach_m)
+    return false;
+  if (!(behind_top.top_cam > front_top.top_cam + config.furniture_surface_tol_m)) return false;
+  int columns = 0, above = 0;
+  for (size_t u = 0; u < front_top.top_row.size(); ++u) {
+    const int v = front_top.top_row[u];
+    if (v >= front_top.no_row) continue;  // the front has no pixel in this column
+    ++columns;
+    above += behind_top.top_row[u] < v - 2 * stride_px;
+  }
+  return columns > 0 && 2 * above > columns;
+}
+
+/// FurnitureTopTest's verdict for wall `ci` (its top in view): at furniture height under an
+/// up-facing surface, or standing against a wall seen above it (at any height: a wardrobe).
+bool IsFurniture(const std::vector<DetectedPlane>& planes, const std::vector<Component>& components,
+                 const std::vector<std::optional<WallTop>>& tops, size_t ci,
+                 double floor_height_cam_m, const Eigen::Vector3d& up_cam, int stride_px,
+                 const SensorConfig& sensor, const CompletionConfig& config) {
+  const WallTop& front = *tops[ci];
+  if (front.top_cam - floor_height_cam_m < config.furniture_max_top_m &&
+      SurfaceOnTop(planes, components[ci].plane_cam, front.top_cam, up_cam, config))
+    return true;
+  for (size_t j = 0; j < components.size(); ++j) {
+    if (j != ci && tops[j] &&
+        StandsAgainst(components[ci], front, components[j], *tops[j], stride_px, sensor, config))
+      return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 void FurnitureTopTest(const std::vector<DetectedPlane>& planes,
                       const std::vector<Component>& components, const DepthImage& depth,
                       const PinholeCamera& camera, int stride_px, const Eigen::Vector3d& up_cam,
-                      std::optional<double> floor_height_cam_m, const CompletionConfig& config,
-                      CompletionResult* result) {
+                      std::optional<double> floor_height_cam_m, const SensorConfig& sensor,
+                      const CompletionConfig& config, CompletionResult* result) {
   if (!config.reject_furniture_height_walls || !floor_height_cam_m || stride_px < 1) return;
+  // Every wall's top edge first (one leaving the image upward counts as high), so that the
+  // verdicts do not depend on the order of the components.
+  std::vector<std::optional<WallTop>> tops(components.size());
+  std::vector<bool> in_view(components.size(), false);
   for (size_t ci = 0; ci < components.size(); ++ci) {
     const Component& c = components[ci];
-    if (c.label != SemanticClass::kWall || result->top_edge[ci] == TopEdge::kFree) continue;
+    if (c.label != SemanticClass::kWall) continue;
     ComponentHeights h = HeightsOf(planes, c, result->pixels[ci], depth, camera, stride_px, up_cam);
-    if (h.heights.size() < 20 || h.top_at_border > 0.3) continue;  // leaves the image upward
+    if (h.heights.size() < 20) continue;
+    WallTop& t = tops[ci].emplace();
+    t.top_row = std::move(h.top_row);
+    t.no_row = depth.height();
+    in_view[ci] = h.top_at_border <= 0.3;
+    if (!in_view[ci]) {
+      t.top_cam = std::numeric_limits<double>::infinity();
+      continue;
+    }
     const size_t k = h.heights.size() * 95 / 100;
     std::nth_element(h.heights.begin(), h.heights.begin() + static_cast<long>(k), h.heights.end());
-    const double top_cam = h.heights[k];
-    if (top_cam - *floor_height_cam_m >= config.furniture_max_top_m) continue;
-    if (SurfaceOnTop(planes, c.plane_cam, top_cam, up_cam, config))
+    t.top_cam = h.heights[k];
+  }
+  for (size_t ci = 0; ci < components.size(); ++ci) {
+    if (!in_view[ci] || result->top_edge[ci] == TopEdge::kFree) continue;
+    if (IsFurniture(planes, components, tops, ci, *floor_height_cam_m, up_cam, stride_px, sensor,
+                    config))
       result->top_edge[ci] = TopEdge::kFurniture;
   }
 }

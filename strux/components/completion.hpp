@@ -172,15 +172,21 @@ CompletionResult CompleteComponents(const std::vector<DetectedPlane>& planes,
 /// within furniture_surface_tol_m of that height and within furniture_surface_reach_m of its plane
 /// (the counter top it carries, a desk top), is furniture: its top_edge becomes kFurniture. The
 /// free-top test cannot see this when the counter overhangs the front (the walk up meets the
-/// counter's edge, nearer than the front: "closed"). The top edge height is the 95th percentile
+/// counter's edge, nearer than the front: "closed"). The other evidence, needed when the top
+/// surface is not among `planes` (far, or seen edge-on) and valid at any height (a wardrobe):
+/// the wall it stands against, i.e. a parallel wall component behind the front's centroid by
+/// more than furniture_surface_tol_m plus three sigma of two depth measurements
+/// (`sensor.depth_noise`) and by at most furniture_surface_reach_m, higher by more than the
+/// tolerance, and seen above the front's top edge in most of its columns: the front's top edge
+/// is then real, not where an occluder cuts a wall off. The top edge height is the 95th percentile
 /// of the heights (along `up_cam`) of the component's inliers and completed pixels.
 /// `floor_height_cam_m` is the floor's height relative to the camera centre along `up_cam` (< 0);
 /// without it nothing is decided. Runs after CompleteComponents on its result.
 void FurnitureTopTest(const std::vector<DetectedPlane>& planes,
                       const std::vector<Component>& components, const DepthImage& depth,
                       const PinholeCamera& camera, int stride_px, const Eigen::Vector3d& up_cam,
-                      std::optional<double> floor_height_cam_m, const CompletionConfig& config,
-                      CompletionResult* result);
+                      std::optional<double> floor_height_cam_m, const SensorConfig& sensor,
+                      const CompletionConfig& config, CompletionResult* result);
 
 /// Before completion, with the sequence's floor (posed frames, FloorTracker): the pieces of the
 /// tracked floor `tracked_floor_cam` (camera frame) that validation dropped (a far piece tilted

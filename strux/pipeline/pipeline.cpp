@@ -197,8 +197,8 @@ void Pipeline::CompleteComponents(const RgbdFrame& frame, const Image<uint8_t>& 
   std::optional<double> floor_height_cam;
   if (r.floor_height_m) floor_height_cam = *r.floor_height_m - hf.camera_height_m;
   components::FurnitureTopTest(r.planes, r.components, frame.depth, frame.camera,
-                               r.inlier_stride_px, r.up_cam, floor_height_cam, config_.completion,
-                               &completed);
+                               r.inlier_stride_px, r.up_cam, floor_height_cam, sensor,
+                               config_.completion, &completed);
   // Stage 4c: with a pose, walls whose top is out of view inherit the free-top verdicts of
   // earlier views of their world surface.
   const std::vector<uint8_t> seen_free =

@@ -43,9 +43,27 @@ void SlamConfig::Validate() const {
     throw std::invalid_argument("slam.max_queued_keyframes: must be >= 1");
 }
 
+namespace {
+
+/// The synchronous mode promises the same result on every run, and a solver stopped by a
+/// wall-time limit returns whatever it reached by then, which depends on the machine's load
+/// (docs/benchmarks.md, issue 11). So without the mapping thread, the bundle adjustments and
+/// the pose graph run to their iteration limits; their time limits bound only threaded runs.
+SlamConfig WithoutWallTimeLimits(SlamConfig config, bool threaded) {
+  config.Validate();  // the user's limits, before they are lifted
+  if (threaded) return config;
+  constexpr double kUnlimitedS = 1e9;  // Ceres's own default
+  config.local_mapping.ba.max_solver_time_s = kUnlimitedS;
+  config.loop_closing.pose_graph.max_solver_time_s = kUnlimitedS;
+  config.tracking.motion_only.max_solver_time_s = kUnlimitedS;
+  return config;
+}
+
+}  // namespace
+
 SlamRuntime::SlamRuntime(SlamConfig config, const SensorConfig& sensor, const MapConfig& map_config,
                          FeatureFn features, ComponentsFn components, bool threaded)
-    : config_(std::move(config)),
+    : config_(WithoutWallTimeLimits(std::move(config), threaded)),
       sensor_(sensor),
       features_(std::move(features)),
       components_(std::move(components)),

@@ -100,7 +100,9 @@ class SlamRuntime {
   /// empty function: no components, no plane landmarks.
   using ComponentsFn = std::function<FrameResult(const RgbdFrame&)>;
 
-  /// Validates `config` (std::invalid_argument). `threaded`: local mapping on its own thread.
+  /// Validates `config` (std::invalid_argument). `threaded`: local mapping on its own thread;
+  /// otherwise inline, and the solvers' wall-time limits (`max_solver_time_s`) are lifted so
+  /// that every run gives the same result.
   SlamRuntime(SlamConfig config, const SensorConfig& sensor, const MapConfig& map_config,
               FeatureFn features, ComponentsFn components, bool threaded);
   ~SlamRuntime();

@@ -160,12 +160,13 @@ struct BaConfig {
                                       ///< whitened units; <= 0 disables the kernel.
   double huber_delta_point_on_plane = 1.96;  ///< Huber threshold of a point-on-plane residual
                                              ///< (1 dof), whitened units; <= 0 disables it.
-  double max_solver_time_s = 0.5;            ///< Wall-time limit per robust pass, seconds (> 0).
-  int num_threads = 1;                       ///< Threads Ceres may use for evaluation (>= 1).
-  bool use_plane_observations = true;        ///< Add the plane observations.
-  bool use_points_on_planes = true;          ///< Add the point-on-plane residuals.
-  bool use_priors = true;                    ///< Add the structural priors.
-  bool use_rooms = true;                     ///< Add the room-centre residuals.
+  double max_solver_time_s = 0.5;      ///< Wall-time limit per robust pass, seconds (> 0); the
+                                       ///< synchronous SlamRuntime lifts it (repeatable runs).
+  int num_threads = 1;                 ///< Threads Ceres may use for evaluation (>= 1).
+  bool use_plane_observations = true;  ///< Add the plane observations.
+  bool use_points_on_planes = true;    ///< Add the point-on-plane residuals.
+  bool use_priors = true;              ///< Add the structural priors.
+  bool use_rooms = true;               ///< Add the room-centre residuals.
   /// Estimate a noise inflation per plane landmark from its residuals after each pass
   /// (variance-component estimation, see the file comment). Off by default: its extra passes
   /// double the local BA's time, which costs more than it gains with threaded mapping on the

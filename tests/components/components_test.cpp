@@ -512,6 +512,7 @@ Component WallComponent(const std::vector<DetectedPlane>& planes, int index) {
   c.plane_index = index;
   c.plane_indices = {index};
   c.plane_cam = planes[static_cast<size_t>(index)].plane_cam;
+  c.centroid_cam = planes[static_cast<size_t>(index)].centroid_cam;
   c.inliers = static_cast<int>(planes[static_cast<size_t>(index)].inlier_pixels.size());
   return c;
 }
@@ -913,8 +914,9 @@ namespace strux::components {
 namespace {
 
 /// The kitchen's cupboard front (top edge in view at 0.9 m, under the cupboard's top) is
-/// furniture; the wall behind it, whose top is at the ceiling, is not. Without a floor height,
-/// or with a furniture height below the cupboard's, nothing is decided.
+/// furniture; the wall behind it, whose top is at the ceiling, is not. Without a floor height
+/// nothing is decided; the front alone with a furniture height below the cupboard's is not
+/// furniture, but seen before the wall it stands against it is.
 TEST(FurnitureTopTest, CupboardFrontUnderItsTopIsFurnitureTheWallIsNot) {
   KitchenParts k = RenderKitchenParts(testing::KitchenPose());
   ASSERT_GE(k.wall, 0);
@@ -925,21 +927,28 @@ TEST(FurnitureTopTest, CupboardFrontUnderItsTopIsFurnitureTheWallIsNot) {
   const Eigen::Vector3d up_cam = pose.linear().transpose() * Eigen::Vector3d::UnitZ();
   const double floor_cam = -pose.translation().z();  // floor at z = 0, camera at 1.5 m
   const CompletionConfig cfg;
-  auto run = [&](std::optional<double> floor, const CompletionConfig& c) {
+  auto run = [&](std::optional<double> floor, const CompletionConfig& c,
+                 const std::vector<Component>& walls) {
     CompletionResult r;
-    r.pixels.resize(2);
-    r.stats.resize(2);
-    r.top_edge.assign(2, TopEdge::kClosed);  // as the free-top test says for an overhang
-    FurnitureTopTest(k.planes, comps, k.lf.frame.depth, k.lf.frame.camera, 1, up_cam, floor, c, &r);
+    r.pixels.resize(walls.size());
+    r.stats.resize(walls.size());
+    r.top_edge.assign(walls.size(), TopEdge::kClosed);  // as the free-top test says
+    FurnitureTopTest(k.planes, walls, k.lf.frame.depth, k.lf.frame.camera, 1, up_cam, floor,
+                     SensorConfig{}, c, &r);
     return r.top_edge;
   };
-  const auto verdict = run(floor_cam, cfg);
+  const auto verdict = run(floor_cam, cfg, comps);
   EXPECT_EQ(verdict[0], TopEdge::kClosed);     // the wall
   EXPECT_EQ(verdict[1], TopEdge::kFurniture);  // the cupboard front
-  EXPECT_EQ(run(std::nullopt, cfg)[1], TopEdge::kClosed);
+  EXPECT_EQ(run(std::nullopt, cfg, comps)[1], TopEdge::kClosed);
+  // The front alone (no wall behind it to see above it): its top surface decides.
+  const std::vector<Component> front_only = {comps[1]};
+  EXPECT_EQ(run(floor_cam, cfg, front_only)[0], TopEdge::kFurniture);
   CompletionConfig low = cfg;
   low.furniture_max_top_m = 0.8;  // the cupboard top (0.9 m) is above furniture height now
-  EXPECT_EQ(run(floor_cam, low)[1], TopEdge::kClosed);
+  EXPECT_EQ(run(floor_cam, low, front_only)[0], TopEdge::kClosed);
+  // With the wall behind it, seen above it, the front is furniture at any height.
+  EXPECT_EQ(run(floor_cam, low, comps)[1], TopEdge::kFurniture);
   // ApplyCompletion rejects it with its reason.
   CompletionResult r;
   r.pixels.resize(2);
@@ -951,6 +960,49 @@ TEST(FurnitureTopTest, CupboardFrontUnderItsTopIsFurnitureTheWallIsNot) {
   EXPECT_EQ(f.kept[0].plane_index, k.wall);
   ASSERT_EQ(f.rejected.size(), 1u);
   EXPECT_EQ(f.rejected[0].reason, RejectReason::kWallFurnitureTop);
+}
+
+/// The same cupboard with its top not among the planes (far, or seen edge-on): the wall it
+/// stands against, 0.6 m behind and seen above its top edge, is the evidence instead. Without
+/// that wall among the components, or with the wall nearer than the tolerance, nothing is
+/// decided.
+TEST(FurnitureTopTest, CupboardFrontBeforeAWallSeenAboveItIsFurnitureWithoutItsTop) {
+  KitchenParts k = RenderKitchenParts(testing::KitchenPose());
+  ASSERT_GE(k.wall, 0);
+  ASSERT_GE(k.front, 0);
+  const Eigen::Isometry3d pose = testing::KitchenPose();
+  const Eigen::Vector3d up_cam = pose.linear().transpose() * Eigen::Vector3d::UnitZ();
+  const double floor_cam = -pose.translation().z();
+  // Drop every up-facing horizontal plane (the cupboard top, the floor).
+  std::vector<DetectedPlane> planes;
+  int wall = -1, front = -1;
+  for (size_t i = 0; i < k.planes.size(); ++i) {
+    if (k.planes[i].plane_cam.normal.dot(up_cam) > 0.98) continue;
+    if (static_cast<int>(i) == k.wall) wall = static_cast<int>(planes.size());
+    if (static_cast<int>(i) == k.front) front = static_cast<int>(planes.size());
+    planes.push_back(k.planes[i]);
+  }
+  ASSERT_LT(planes.size(), k.planes.size());
+  auto run = [&](const std::vector<Component>& comps, const CompletionConfig& c) {
+    CompletionResult r;
+    r.pixels.resize(comps.size());
+    r.stats.resize(comps.size());
+    r.top_edge.assign(comps.size(), TopEdge::kClosed);
+    FurnitureTopTest(planes, comps, k.lf.frame.depth, k.lf.frame.camera, 1, up_cam, floor_cam,
+                     SensorConfig{}, c, &r);
+    return r.top_edge;
+  };
+  const CompletionConfig cfg;
+  const auto both = run({WallComponent(planes, wall), WallComponent(planes, front)}, cfg);
+  EXPECT_EQ(both[0], TopEdge::kClosed);     // the wall
+  EXPECT_EQ(both[1], TopEdge::kFurniture);  // the cupboard front
+  // The front alone: no top surface, no wall behind it.
+  EXPECT_EQ(run({WallComponent(planes, front)}, cfg)[0], TopEdge::kClosed);
+  // The wall 0.6 m behind counts only beyond the tolerance.
+  CompletionConfig wide = cfg;
+  wide.furniture_surface_tol_m = 0.7;
+  EXPECT_EQ(run({WallComponent(planes, wall), WallComponent(planes, front)}, wide)[1],
+            TopEdge::kClosed);
 }
 
 }  // namespace

@@ -40,11 +40,13 @@ class SlamRuntimeTest : public ::testing::Test {
   /// Runs the SLAM (synchronous) over the sequence; `damage` may edit each frame first.
   static std::vector<SlamPose> Run(bool constraints, std::vector<SlamFrameReport>* reports,
                                    const std::function<void(RgbdFrame&)>& damage = {},
-                                   const fs::path* dir = nullptr, size_t frames = kFrames) {
+                                   const fs::path* dir = nullptr, size_t frames = kFrames,
+                                   const std::function<void(SlamConfig&)>& configure = {}) {
     const auto dataset = io::OpenDataset("tum:" + (dir ? *dir : *dir_).string());
     PipelineConfig pipeline_cfg;
     SlamConfig cfg;
     cfg.local_mapping.constraints.enabled = constraints;
+    if (configure) configure(cfg);
     auto pipe = std::make_shared<Pipeline>(pipeline_cfg, semantics::ClassMap::Preset("nyu40"));
     const SensorConfig sensor = pipeline_cfg.sensor;
     SlamRuntime rt(
@@ -101,6 +103,26 @@ TEST_F(SlamRuntimeTest, TracksAShortSyntheticWalkWithinTwoCentimetres) {
   int keyframes = 0;
   for (const auto& r : reports) keyframes += r.keyframe;
   EXPECT_GE(keyframes, 3);
+}
+
+// The synchronous mode gives the same result on every run, so a solver's wall-time limit (which
+// stops it wherever the machine's load lets it get) does not bind there: a limit of a microsecond,
+// which would stop every bundle adjustment before its first iteration, changes nothing.
+TEST_F(SlamRuntimeTest, TheSynchronousModeIgnoresTheSolversWallTimeLimits) {
+  std::vector<SlamFrameReport> reports, limited_reports;
+  const std::vector<SlamPose> poses = Run(true, &reports, {}, nullptr, 60);
+  const std::vector<SlamPose> limited =
+      Run(true, &limited_reports, {}, nullptr, 60, [](SlamConfig& cfg) {
+        cfg.local_mapping.ba.max_solver_time_s = 1e-6;
+        cfg.loop_closing.pose_graph.max_solver_time_s = 1e-6;
+        cfg.tracking.motion_only.max_solver_time_s = 1e-6;
+      });
+  ASSERT_EQ(poses.size(), limited.size());
+  ASSERT_GE(poses.size(), 50u);
+  for (size_t k = 0; k < poses.size(); ++k) {
+    EXPECT_TRUE(poses[k].T_world_camera.isApprox(limited[k].T_world_camera, 1e-12))
+        << "frame " << poses[k].frame_index;
+  }
 }
 
 TEST_F(SlamRuntimeTest, ALostStretchIsReportedAndRecoveredFrom) {
