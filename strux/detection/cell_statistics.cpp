@@ -8,6 +8,10 @@
 #include <cstring>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "strux/detection/organized_steps.hpp"
 
 namespace strux::detection::internal {
@@ -287,12 +291,200 @@ bool SmallestEigen(const Eigen::Matrix3f& cf, float* l0_out, float* l1_out, Eige
   return true;
 }
 
-bool FitSums(const CellSums& cc, Eigen::Vector3f* mean, Eigen::Vector3f* normal, float* mse,
-             float* cov6, float* lambda1, float max_mse) {
-  if (cc.n < 3.0f) return false;
+#if defined(__SSE2__)
+
+namespace {
+
+/// Two doubles, one per matrix of a pair in SmallestEigenBatch. Every operation below is the one of
+/// the scalar solver (SmallestEigen, SmallestRoot, NullVector), in the same order, on both lanes at
+/// once (IEEE arithmetic per lane, no FMA), so each lane's results are the scalar solver's bit for
+/// bit; a change to one must go to the other (SmallestEigenBatchIsSmallestEigenBitForBit).
+using Lanes2 = __m128d;
+static_assert(kEigenBatch % 2 == 0, "SmallestEigenBatch solves pairs");
+
+inline Lanes2 Select2(Lanes2 mask, Lanes2 a, Lanes2 b) {
+  return _mm_or_pd(_mm_and_pd(mask, a), _mm_andnot_pd(mask, b));
+}
+/// std::max(a, b) per lane: a < b ? b : a.
+inline Lanes2 Max2(Lanes2 a, Lanes2 b) { return Select2(_mm_cmplt_pd(a, b), b, a); }
+inline Lanes2 Add(Lanes2 a, Lanes2 b) { return _mm_add_pd(a, b); }
+inline Lanes2 Sub(Lanes2 a, Lanes2 b) { return _mm_sub_pd(a, b); }
+inline Lanes2 Mul(Lanes2 a, Lanes2 b) { return _mm_mul_pd(a, b); }
+
+/// The coefficients of kEigenBatch / 2 pairs of matrices, and which lanes need a root.
+struct PairProblem {
+  Lanes2 c[3][3];
+  Lanes2 tr, m2, det, max_l0;
+  Lanes2 above_first;  ///< det / m2 already exceeds max_l0.
+  Lanes2 solve;        ///< A root is sought (SmallestEigen goes on to SmallestRoot).
+};
+
+/// The Newton iterations of SmallestRoot on every lane of `q`, in one loop: a lane stops
+/// (keeps its iterate) where SmallestRoot breaks, and the loop ends when all have stopped. The
+/// chains of the pairs are independent, so they overlap, and the loop's exit (after 2 to 4
+/// steps, which the branch predictor cannot foresee) is taken once for all of them.
+template <int kPairs>
+void SmallestRoots(const PairProblem (&q)[kPairs], Lanes2 (&l)[kPairs]) {
+  const Lanes2 zero = _mm_setzero_pd(), all = _mm_castsi128_pd(_mm_set1_epi32(-1));
+  const Lanes2 abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+  Lanes2 done[kPairs], two_tr[kPairs], tol_tr[kPairs];
+  for (int g = 0; g < kPairs; ++g) {
+    l[g] = Max2(zero, _mm_div_pd(q[g].det, q[g].m2));
+    done[g] = _mm_xor_pd(q[g].solve, all);
+    two_tr[g] = Mul(_mm_set1_pd(2.0), q[g].tr);
+    tol_tr[g] = Mul(_mm_set1_pd(1e-12), q[g].tr);
+  }
+  for (int it = 0; it < 12; ++it) {
+    int all_done = 3;
+    for (int g = 0; g < kPairs; ++g) {
+      const Lanes2 x = l[g];
+      const Lanes2 p = Add(
+          Mul(Sub(Mul(Add(_mm_xor_pd(x, _mm_set1_pd(-0.0)), q[g].tr), x), q[g].m2), x), q[g].det);
+      const Lanes2 dp = Sub(Mul(Add(Mul(_mm_set1_pd(-3.0), x), two_tr[g]), x), q[g].m2);
+      const Lanes2 descends = _mm_cmplt_pd(dp, zero);
+      const Lanes2 step = _mm_div_pd(p, dp);
+      const Lanes2 next = Sub(x, step);
+      const Lanes2 tol = Add(Mul(_mm_set1_pd(1e-7), next), tol_tr[g]);
+      const Lanes2 ddp = Sub(two_tr[g], Mul(_mm_set1_pd(6.0), next));
+      const Lanes2 converged = _mm_or_pd(
+          _mm_or_pd(_mm_cmpgt_pd(next, q[g].max_l0),
+                    _mm_cmple_pd(Mul(Mul(step, step), ddp), Mul(Mul(_mm_set1_pd(-2.0), tol), dp))),
+          _mm_cmple_pd(_mm_and_pd(step, abs_mask), tol));
+      l[g] = Select2(_mm_andnot_pd(done[g], descends), next, x);
+      done[g] = _mm_or_pd(done[g], _mm_or_pd(_mm_xor_pd(descends, all), converged));
+      all_done &= _mm_movemask_pd(done[g]);
+    }
+    if (all_done == 3) break;
+  }
+  for (int g = 0; g < kPairs; ++g) l[g] = Max2(zero, l[g]);
+}
+
+/// Row r x row s of A (Eigen's cross product, per lane).
+void Cross2(const Lanes2 a[3][3], int r, int s, Lanes2 out[3]) {
+  out[0] = Sub(Mul(a[r][1], a[s][2]), Mul(a[r][2], a[s][1]));
+  out[1] = Sub(Mul(a[r][2], a[s][0]), Mul(a[r][0], a[s][2]));
+  out[2] = Sub(Mul(a[r][0], a[s][1]), Mul(a[r][1], a[s][0]));
+}
+
+/// Eigen's squaredNorm of a 3-vector: (x^2 + y^2) + z^2.
+Lanes2 SquaredNorm2(const Lanes2 e[3]) {
+  return Add(Add(Mul(e[0], e[0]), Mul(e[1], e[1])), Mul(e[2], e[2]));
+}
+
+/// NullVector on both lanes: the unit vector (v[3]) and whether it is well-conditioned.
+Lanes2 NullVector2(const Lanes2 a[3][3], Lanes2 tr, Lanes2 v[3]) {
+  Lanes2 c01[3], c02[3], c12[3];
+  Cross2(a, 0, 1, c01);
+  Cross2(a, 0, 2, c02);
+  Cross2(a, 1, 2, c12);
+  const Lanes2 n01 = SquaredNorm2(c01), n02 = SquaredNorm2(c02), n12 = SquaredNorm2(c12);
+  const Lanes2 nmax = Max2(n01, Max2(n02, n12));
+  const Lanes2 limit = Mul(Mul(Mul(Mul(_mm_set1_pd(1e-24), tr), tr), tr), tr);
+  const Lanes2 one = _mm_set1_pd(1.0), all = _mm_castsi128_pd(_mm_set1_epi32(-1));
+  const Lanes2 b01 = _mm_cmpeq_pd(n01, nmax);
+  const Lanes2 b02 = _mm_andnot_pd(b01, _mm_cmpeq_pd(n02, nmax));
+  const Lanes2 w01 = _mm_and_pd(b01, one), w02 = _mm_and_pd(b02, one);
+  const Lanes2 w12 = _mm_and_pd(_mm_xor_pd(_mm_or_pd(b01, b02), all), one);
+  const Lanes2 norm = _mm_sqrt_pd(nmax);
+  for (int k = 0; k < 3; ++k) {
+    v[k] = _mm_div_pd(Add(Add(Mul(w01, c01[k]), Mul(w02, c02[k])), Mul(w12, c12[k])), norm);
+  }
+  return _mm_cmpgt_pd(nmax, limit);
+}
+
+/// The coefficients of matrices cov[0] and cov[1] as in SmallestEigen (Eigen's trace and 3x3
+/// determinant) and its early outcomes.
+void PreparePair(const Eigen::Matrix3f* cov, const double* max_l0, PairProblem* q) {
+  Lanes2(&c)[3][3] = q->c;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      c[i][j] = _mm_set_pd(static_cast<double>(cov[1](i, j)), static_cast<double>(cov[0](i, j)));
+    }
+  }
+  q->tr = Add(Add(c[0][0], c[1][1]), c[2][2]);
+  q->m2 = Sub(Add(Sub(Add(Sub(Mul(c[0][0], c[1][1]), Mul(c[0][1], c[0][1])), Mul(c[0][0], c[2][2])),
+                      Mul(c[0][2], c[0][2])),
+                  Mul(c[1][1], c[2][2])),
+              Mul(c[1][2], c[1][2]));
+  q->det = Add(Sub(Mul(c[0][0], Sub(Mul(c[1][1], c[2][2]), Mul(c[1][2], c[2][1]))),
+                   Mul(c[0][1], Sub(Mul(c[1][0], c[2][2]), Mul(c[1][2], c[2][0])))),
+               Mul(c[0][2], Sub(Mul(c[1][0], c[2][1]), Mul(c[1][1], c[2][0]))));
+  q->max_l0 = _mm_set_pd(max_l0[1], max_l0[0]);
+  const Lanes2 zero = _mm_setzero_pd();
+  const Lanes2 m2_positive = _mm_cmpgt_pd(q->m2, zero);
+  q->above_first = _mm_and_pd(m2_positive, _mm_cmpgt_pd(q->det, Mul(q->max_l0, q->m2)));
+  q->solve = _mm_andnot_pd(q->above_first, _mm_and_pd(_mm_cmpgt_pd(q->tr, zero), m2_positive));
+}
+
+/// The rest of SmallestEigen for one pair from its roots l.
+void FinishPair(const PairProblem& q, Lanes2 l, float* l0, float* l1, Eigen::Vector3f* v, bool* ok,
+                bool* above_limit) {
+  const Lanes2 above_root = _mm_and_pd(q.solve, _mm_cmpgt_pd(l, q.max_l0));
+  Lanes2 a[3][3];
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) a[i][j] = i == j ? Sub(q.c[i][j], l) : q.c[i][j];
+  }
+  Lanes2 e[3];
+  const Lanes2 conditioned = NullVector2(a, q.tr, e);
+  // The other two roots from the trace and the sum of principal minors.
+  const Lanes2 zero = _mm_setzero_pd();
+  const Lanes2 s12 = Sub(q.tr, l), p12 = Sub(q.m2, Mul(l, s12));
+  const Lanes2 disc = Max2(zero, Sub(Mul(s12, s12), Mul(_mm_set1_pd(4.0), p12)));
+  const Lanes2 l1_lanes = Mul(_mm_set1_pd(0.5), Sub(s12, _mm_sqrt_pd(disc)));
+  const int solved = _mm_movemask_pd(q.solve);
+  const int above = _mm_movemask_pd(_mm_or_pd(q.above_first, above_root));
+  const int good = _mm_movemask_pd(conditioned);
+  alignas(16) float f_l0[4], f_l1[4], f_v[3][4];
+  _mm_store_ps(f_l0, _mm_cvtpd_ps(l));
+  _mm_store_ps(f_l1, _mm_cvtpd_ps(l1_lanes));
+  for (int k = 0; k < 3; ++k) _mm_store_ps(f_v[k], _mm_cvtpd_ps(e[k]));
+  for (int k = 0; k < 2; ++k) {
+    above_limit[k] = (above >> k) & 1;
+    ok[k] = ((solved >> k) & 1) && !above_limit[k] && ((good >> k) & 1);
+    if (!ok[k]) continue;
+    l0[k] = f_l0[k];
+    l1[k] = f_l1[k];
+    v[k] = Eigen::Vector3f(f_v[0][k], f_v[1][k], f_v[2][k]);
+  }
+}
+
+}  // namespace
+
+void SmallestEigenBatch(const Eigen::Matrix3f cov[kEigenBatch], const double max_l0[kEigenBatch],
+                        float l0[kEigenBatch], float l1[kEigenBatch],
+                        Eigen::Vector3f v[kEigenBatch], bool ok[kEigenBatch],
+                        bool above_limit[kEigenBatch]) {
+  constexpr int kPairs = kEigenBatch / 2;
+  PairProblem q[kPairs];
+  for (int g = 0; g < kPairs; ++g) PreparePair(cov + 2 * g, max_l0 + 2 * g, &q[g]);
+  Lanes2 l[kPairs];
+  SmallestRoots(q, l);
+  for (int g = 0; g < kPairs; ++g) {
+    const int k = 2 * g;
+    FinishPair(q[g], l[g], l0 + k, l1 + k, v + k, ok + k, above_limit + k);
+  }
+}
+
+#else
+
+void SmallestEigenBatch(const Eigen::Matrix3f cov[kEigenBatch], const double max_l0[kEigenBatch],
+                        float l0[kEigenBatch], float l1[kEigenBatch],
+                        Eigen::Vector3f v[kEigenBatch], bool ok[kEigenBatch],
+                        bool above_limit[kEigenBatch]) {
+  for (int k = 0; k < kEigenBatch; ++k) {
+    ok[k] = SmallestEigen(cov[k], &l0[k], &l1[k], &v[k], max_l0[k], &above_limit[k]);
+  }
+}
+
+#endif
+
+namespace {
+
+/// Mean and covariance of the points of `cc` (n >= 3), in float.
+void CellMoments(const CellSums& cc, Eigen::Vector3f* mean, Eigen::Matrix3f* cov_out) {
   const float inv = 1.0f / cc.n;
   const Eigen::Vector3f m(cc.sx * inv, cc.sy * inv, cc.sz * inv);
-  Eigen::Matrix3f cov;
+  Eigen::Matrix3f& cov = *cov_out;
   cov(0, 0) = cc.sxx * inv - m.x() * m.x();
   cov(0, 1) = cc.sxy * inv - m.x() * m.y();
   cov(0, 2) = cc.sxz * inv - m.x() * m.z();
@@ -302,28 +494,69 @@ bool FitSums(const CellSums& cc, Eigen::Vector3f* mean, Eigen::Vector3f* normal,
   cov(1, 0) = cov(0, 1);
   cov(2, 0) = cov(0, 2);
   cov(2, 1) = cov(1, 2);
-  Eigen::Vector3f nrm;
-  float l0 = 0.0f, l1 = 0.0f;
-  bool above_limit = false;
-  if (!SmallestEigen(cov, &l0, &l1, &nrm, max_mse, &above_limit)) {
-    if (above_limit) return false;  // cannot pass the planarity test, whatever its normal
+  *mean = m;
+}
+
+/// Up to kEigenBatch cells of FitCells waiting for their eigen solve (SmallestEigenBatch).
+struct PendingCells {
+  int n = 0;
+  int cell[kEigenBatch] = {};
+  float sigma[kEigenBatch] = {};
+  double max_mse[kEigenBatch] = {};
+  Eigen::Vector3f mean[kEigenBatch];
+  Eigen::Matrix3f cov[kEigenBatch];
+};
+
+/// Stores the fit of pending cell k from its SmallestEigen outcome (Eigen's closed form when
+/// that is ill-conditioned), and marks the cell planar when its RMS residual is below the
+/// planarity limit and its points are not on a line.
+void StoreCellFit(const PendingCells& p, int k, bool solved, bool above_limit, float l0, float l1,
+                  Eigen::Vector3f nrm, float planarity2, OrganizedScratch& s) {
+  if (!solved) {
+    if (above_limit) return;  // cannot pass the planarity test, whatever its normal
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> es;
-    es.computeDirect(cov);
+    es.computeDirect(p.cov[k]);
     l0 = es.eigenvalues()(0);
     l1 = es.eigenvalues()(1);
     nrm = es.eigenvectors().col(0);
   }
-  *mse = std::max(0.0f, l0);
-  if (lambda1) *lambda1 = l1;
+  const int c = p.cell[k];
+  const Eigen::Vector3f& m = p.mean[k];
   if (nrm.dot(m) > 0.0f) nrm = -nrm;  // toward the camera
-  *normal = nrm;
-  *mean = m;
-  if (cov6) {
-    const float c6[6] = {cov(0, 0), cov(0, 1), cov(0, 2), cov(1, 1), cov(1, 2), cov(2, 2)};
-    std::memcpy(cov6, c6, sizeof c6);
+  const Eigen::Matrix3f& cov = p.cov[k];
+  const float c6[6] = {cov(0, 0), cov(0, 1), cov(0, 2), cov(1, 1), cov(1, 2), cov(2, 2)};
+  std::memcpy(&s.cell_cov[6 * static_cast<size_t>(c)], c6, sizeof c6);
+  std::memcpy(&s.cell_normal[3 * static_cast<size_t>(c)], nrm.data(), 3 * sizeof(float));
+  std::memcpy(&s.cell_mean[3 * static_cast<size_t>(c)], m.data(), 3 * sizeof(float));
+  const float mse = s.cell_mse[c] = std::max(0.0f, l0);
+  const float sigma = s.cell_sigma[c] = p.sigma[k];
+  // A degenerate cell (points along a line) has a second eigenvalue as small as the first.
+  if (mse < planarity2 * sigma * sigma && l1 > mse) {
+    s.planar[c] = 1;
+    s.order.push_back(c);
   }
-  return true;
 }
+
+/// Solves and stores the pending cells, in cell order.
+void SolvePending(float planarity2, PendingCells& p, OrganizedScratch& s) {
+  if (p.n == 0) return;
+  float l0[kEigenBatch] = {}, l1[kEigenBatch] = {};
+  Eigen::Vector3f v[kEigenBatch];
+  bool ok[kEigenBatch] = {}, above[kEigenBatch] = {};
+  // A partial batch (the frame's last cells) solves zero matrices in its free slots: nothing
+  // to solve there, so they are done from the start.
+  for (int k = p.n; k < kEigenBatch; ++k) {
+    p.cov[k].setZero();
+    p.max_mse[k] = 0.0;
+  }
+  SmallestEigenBatch(p.cov, p.max_mse, l0, l1, v, ok, above);
+  for (int k = 0; k < p.n; ++k) {
+    StoreCellFit(p, k, ok[k], above[k], l0[k], l1[k], v[k], planarity2, s);
+  }
+  p.n = 0;
+}
+
+}  // namespace
 
 void FitCells(const SampleGrid& grid, const OrganizedConfig& cfg, const DepthNoiseModel& noise,
               OrganizedScratch& s) {
@@ -337,29 +570,25 @@ void FitCells(const SampleGrid& grid, const OrganizedConfig& cfg, const DepthNoi
   s.order.clear();
   const float planarity2 =
       static_cast<float>(cfg.planarity_sigma_factor * cfg.planarity_sigma_factor);
+  // Cells are solved kEigenBatch at a time (SmallestEigenBatch, SmallestEigen's results bit
+  // for bit): the solves are independent, and one solve is a chain of dependent divisions and
+  // square roots, so the batch's SIMD lanes and parallel chains add throughput.
+  PendingCells pending;
   for (int c = 0; c < ncells; ++c) {
     const int area = (grid.CellCol1(c) - grid.CellCol0(c)) * (grid.CellRow1(c) - grid.CellRow0(c));
     const CellSums& cc = s.sums[c];
     if (cc.n < 3.0f || cc.n < static_cast<float>(cfg.min_valid_fraction * area)) continue;
-    Eigen::Vector3f m, nrm;
-    float mse = 0.0f, lambda1 = 0.0f;
     // The planarity limit at the cell's mean depth; cells that cannot meet it skip the eigen
     // solve (only planar cells are used further on).
     const float sigma = noise.Sigma(cc.sz / cc.n);
-    if (!FitSums(cc, &m, &nrm, &mse, &s.cell_cov[6 * static_cast<size_t>(c)], &lambda1,
-                 planarity2 * sigma * sigma)) {
-      continue;
-    }
-    std::memcpy(&s.cell_normal[3 * static_cast<size_t>(c)], nrm.data(), 3 * sizeof(float));
-    std::memcpy(&s.cell_mean[3 * static_cast<size_t>(c)], m.data(), 3 * sizeof(float));
-    s.cell_mse[c] = mse;
-    s.cell_sigma[c] = sigma;
-    // A degenerate cell (points along a line) has a second eigenvalue as small as the first.
-    if (mse < planarity2 * sigma * sigma && lambda1 > mse) {
-      s.planar[c] = 1;
-      s.order.push_back(c);
-    }
+    const int k = pending.n++;
+    pending.cell[k] = c;
+    pending.sigma[k] = sigma;
+    pending.max_mse[k] = planarity2 * sigma * sigma;
+    CellMoments(cc, &pending.mean[k], &pending.cov[k]);
+    if (pending.n == kEigenBatch) SolvePending(planarity2, pending, s);
   }
+  SolvePending(planarity2, pending, s);
 }
 
 namespace {

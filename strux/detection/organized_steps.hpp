@@ -130,11 +130,17 @@ bool SmallestEigen(const Eigen::Matrix3f& cov, float* l0, float* l1, Eigen::Vect
                    double max_l0 = std::numeric_limits<double>::infinity(),
                    bool* above_limit = nullptr);
 
-/// Mean, normal (toward the camera), own-fit MSE and second eigenvalue of `sums`; `cov6`
-/// (optional) receives the covariance. False for fewer than 3 points, and (without solving)
-/// when the MSE is certainly above `max_mse` (m^2).
-bool FitSums(const CellSums& sums, Eigen::Vector3f* mean, Eigen::Vector3f* normal, float* mse,
-             float* cov6, float* lambda1, float max_mse = std::numeric_limits<float>::infinity());
+/// Matrices per SmallestEigenBatch call.
+constexpr int kEigenBatch = 4;
+
+/// SmallestEigen of kEigenBatch matrices at once (with SSE2 two per operation, and two such
+/// chains side by side: about twice the throughput): for each k, ok[k] and the outputs are those
+/// of SmallestEigen(cov[k], &l0[k], &l1[k], &v[k], max_l0[k], &above_limit[k]), bit for bit;
+/// the outputs of a failed solve are left unchanged.
+void SmallestEigenBatch(const Eigen::Matrix3f cov[kEigenBatch], const double max_l0[kEigenBatch],
+                        float l0[kEigenBatch], float l1[kEigenBatch],
+                        Eigen::Vector3f v[kEigenBatch], bool ok[kEigenBatch],
+                        bool above_limit[kEigenBatch]);
 
 /// Step 2: fits every cell with enough valid samples and marks it planar when its RMS residual
 /// is below planarity_sigma_factor * sigma(z) and its points are not on a line.

@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <vector>
 
 #include "strux/detection/plane_detector.hpp"
@@ -178,6 +180,80 @@ TEST(OrganizedSteps, SmallestEigenMatchesEigensSolver) {
   EXPECT_TRUE(SmallestEigen(flat, &l0, &l1, &v, 1e-3, &above));
   EXPECT_FALSE(above);
   EXPECT_NEAR(l0, 1e-4f, 1e-7f);
+}
+
+/// A random symmetric 3x3 matrix of family `t % 5`: flat (the planar cells' case), two small
+/// roots, isotropic, slightly indefinite (float rounding of a near-singular covariance), zero.
+Eigen::Matrix3f TestCovariance(int t, Rng& rng) {
+  const Eigen::Quaternionf q(static_cast<float>(rng.Normal()), static_cast<float>(rng.Normal()),
+                             static_cast<float>(rng.Normal()), static_cast<float>(rng.Normal()));
+  const Eigen::Matrix3f R = q.normalized().toRotationMatrix();
+  const float a = static_cast<float>(rng.Uniform(1e-4, 1e-2));
+  const float b = static_cast<float>(rng.Uniform(1e-4, 1e-2));
+  Eigen::Vector3f d;
+  switch (t % 5) {
+    case 0:
+      d = Eigen::Vector3f(a, b, static_cast<float>(rng.Uniform(1e-9, 1e-6)));
+      break;
+    case 1:
+      d = Eigen::Vector3f(a, 1e-7f * b, static_cast<float>(rng.Uniform(1e-9, 1e-6)));
+      break;
+    case 2:
+      d = Eigen::Vector3f(a, a, a);
+      break;
+    case 3:
+      d = Eigen::Vector3f(a, b, static_cast<float>(rng.Uniform(-1e-7, 1e-7)));
+      break;
+    default:
+      return Eigen::Matrix3f::Zero();
+  }
+  return R * d.asDiagonal() * R.transpose();
+}
+
+TEST(OrganizedSteps, SmallestEigenBatchIsSmallestEigenBitForBit) {
+  Rng rng(11);
+  int solved = 0, above = 0;
+  for (int t = 0; t < 4000; t += kEigenBatch) {
+    Eigen::Matrix3f cov[kEigenBatch];
+    double max_l0[kEigenBatch];
+    for (int k = 0; k < kEigenBatch; ++k) {
+      cov[k] = TestCovariance(t + k, rng);
+      // No limit, a limit near the smallest root (either side of it), or none reachable.
+      const double lambda0 = std::max(
+          0.0,
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov[k].cast<double>()).eigenvalues()(0));
+      const int kind = static_cast<int>(rng.Below(3));
+      max_l0[k] = kind == 0   ? std::numeric_limits<double>::infinity()
+                  : kind == 1 ? lambda0 * rng.Uniform(0.5, 1.5)
+                              : 0.0;
+    }
+    float l0[kEigenBatch], l1[kEigenBatch];
+    Eigen::Vector3f v[kEigenBatch];
+    bool ok[kEigenBatch], above_limit[kEigenBatch];
+    for (int k = 0; k < kEigenBatch; ++k) {
+      l0[k] = l1[k] = -1.0f;
+      v[k] = Eigen::Vector3f::Constant(-1.0f);
+    }
+    SmallestEigenBatch(cov, max_l0, l0, l1, v, ok, above_limit);
+    for (int k = 0; k < kEigenBatch; ++k) {
+      float e0 = -1.0f, e1 = -1.0f;
+      Eigen::Vector3f ev = Eigen::Vector3f::Constant(-1.0f);
+      bool e_above = false;
+      const bool e_ok = SmallestEigen(cov[k], &e0, &e1, &ev, max_l0[k], &e_above);
+      ASSERT_EQ(ok[k], e_ok) << t + k;
+      ASSERT_EQ(above_limit[k], e_above) << t + k;
+      // Bit patterns, not values: the batch must be the same arithmetic.
+      EXPECT_EQ(std::memcmp(&l0[k], &e0, sizeof e0), 0) << t + k;
+      EXPECT_EQ(std::memcmp(&l1[k], &e1, sizeof e1), 0) << t + k;
+      EXPECT_EQ(std::memcmp(v[k].data(), ev.data(), sizeof(float) * 3), 0) << t + k;
+      solved += e_ok;
+      above += e_above;
+    }
+  }
+  // Every outcome occurs: solved, above the limit, and failed (zero and indefinite matrices).
+  EXPECT_GT(solved, 1000);
+  EXPECT_GT(above, 300);
+  EXPECT_LT(solved + above, 3800);
 }
 
 TEST(OrganizedSteps, FitCellsMarksPlaneCellsPlanarAndSparseCellsNot) {
