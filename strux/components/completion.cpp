@@ -397,7 +397,6 @@ void FurnitureTopTest(const std::vector<DetectedPlane>& planes,
   // Every wall's top edge first (one leaving the image upward counts as high), so that the
   // verdicts do not depend on the order of the components.
   std::vector<std::optional<WallTop>> tops(components.size());
-  std::vector<bool> in_view(components.size(), false);
   for (size_t ci = 0; ci < components.size(); ++ci) {
     const Component& c = components[ci];
     if (c.label != SemanticClass::kWall) continue;
@@ -406,8 +405,7 @@ void FurnitureTopTest(const std::vector<DetectedPlane>& planes,
     WallTop& t = tops[ci].emplace();
     t.top_row = std::move(h.top_row);
     t.no_row = depth.height();
-    in_view[ci] = h.top_at_border <= 0.3;
-    if (!in_view[ci]) {
+    if (h.top_at_border > 0.3) {
       t.top_cam = std::numeric_limits<double>::infinity();
       continue;
     }
@@ -416,7 +414,8 @@ void FurnitureTopTest(const std::vector<DetectedPlane>& planes,
     t.top_cam = h.heights[k];
   }
   for (size_t ci = 0; ci < components.size(); ++ci) {
-    if (!in_view[ci] || result->top_edge[ci] == TopEdge::kFree) continue;
+    const bool top_in_view = tops[ci] && std::isfinite(tops[ci]->top_cam);
+    if (!top_in_view || result->top_edge[ci] == TopEdge::kFree) continue;
     if (IsFurniture(planes, components, tops, ci, *floor_height_cam_m, up_cam, stride_px, sensor,
                     config))
       result->top_edge[ci] = TopEdge::kFurniture;

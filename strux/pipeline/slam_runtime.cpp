@@ -72,7 +72,6 @@ SlamRuntime::SlamRuntime(SlamConfig config, const SensorConfig& sensor, const Ma
       mapper_(config_.local_mapping, sensor),
       closer_(config_.loop_closing, sensor),
       building_map_(map_config, sensor, std::nullopt) {
-  config_.Validate();
   if (!features_) throw std::invalid_argument("SlamRuntime: no feature extractor");
   if (threaded_) mapping_thread_ = std::thread([this] { MappingLoop(); });
 }
